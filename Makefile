@@ -1,0 +1,36 @@
+# FGNP: `make evolve` runs the main job, `make test` the tests. Each sets the machine up
+# (scripts/setup.sh: .venv with pinned ROS 2 Jazzy wheels, or the sourced ROS install) and
+# builds the colcon workspace first; both steps are quick when nothing changed.
+SHELL := /bin/bash
+ENV := source scripts/env.sh
+COLCON_BUILD := colcon build --symlink-install --event-handlers console_direct- \
+	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
+
+.PHONY: all setup build test lint lock clean
+
+all: build
+
+setup:
+	@bash scripts/setup.sh
+
+build: setup
+	@$(ENV) && $(COLCON_BUILD) 2>&1 | grep -v "doesn't contain any 'local_setup" ; \
+		exit $${PIPESTATUS[0]}
+
+test: build
+	@bash scripts/test.sh
+
+lint: build
+	@$(ENV) && colcon test --packages-select-regex fgnp_ --pytest-args -m linter \
+		&& colcon test-result
+
+# Re-pin requirements.txt from requirements.in in a scratch venv.
+lock:
+	@rm -rf .lock-venv && python3 -m venv .lock-venv \
+		&& .lock-venv/bin/pip install -q --upgrade pip \
+		&& .lock-venv/bin/pip install -q -r requirements.in \
+		&& .lock-venv/bin/pip inspect | python3 scripts/lock.py > requirements.txt \
+		&& rm -rf .lock-venv && echo "requirements.txt re-pinned"
+
+clean:
+	rm -rf build install log

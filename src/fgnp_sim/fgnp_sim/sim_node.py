@@ -1,0 +1,212 @@
+"""
+The `sim` node: the field simulator on ROS topics and services.
+
+Publishes (relative names, so a namespace makes an independent simulator):
+  world_state  fgnp_msgs/WorldState, reliable, deep history (a slow scorer loses nothing)
+  robot/pose, ball/pose  geometry_msgs/PoseStamped in frame `field`
+  /clock       rosgraph_msgs/Clock, the simulation time
+Subscribes: cmd_vel (geometry_msgs/Twist). Service: ~/reset (fgnp_msgs/ResetEpisode).
+"""
+
+import math
+import sys
+
+from fgnp_msgs.msg import WorldState
+from fgnp_msgs.srv import ResetEpisode
+from geometry_msgs.msg import PoseStamped, Twist
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from .parameters import NODE_SETTINGS, WORLD_SETTINGS, WorldConfig
+from .ros_main import spin_node
+from .ros_parameters import declare_settings, validating_callback
+from .world import Pose, ResetError, World
+
+FRAME_ID = 'field'
+# world_state keeps a whole paper-length episode, so a slower subscriber misses nothing.
+WORLD_STATE_DEPTH = 2048
+
+
+def world_state_qos(depth=WORLD_STATE_DEPTH):
+    """Return the QoS of world_state: reliable, keep last `depth`."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE)
+
+
+def command_qos():
+    """Return the QoS of cmd_vel: reliable, so that lockstep loses no step."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                      reliability=ReliabilityPolicy.RELIABLE)
+
+
+def fill_world_state(msg, state, stamp_ns):
+    """Write a core `State` into a WorldState message (SI units, field frame)."""
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+    msg.episode = state.episode
+    msg.step = state.step
+    msg.robot.x = state.robot_x
+    msg.robot.y = state.robot_y
+    msg.robot.theta = state.robot_theta
+    msg.robot_velocity.linear.x = state.robot_vx
+    msg.robot_velocity.linear.y = state.robot_vy
+    msg.robot_velocity.angular.z = state.robot_omega
+    msg.ball.x = state.ball_x
+    msg.ball.y = state.ball_y
+    msg.ball_velocity.x = state.ball_vx
+    msg.ball_velocity.y = state.ball_vy
+    msg.command.linear.x = state.command_linear
+    msg.command.angular.z = state.command_angular
+    msg.wall_contact = state.wall_contact
+    msg.done = state.done
+    return msg
+
+
+def _fill_pose(msg, stamp, x, y, theta):
+    msg.header.stamp = stamp
+    msg.pose.position.x = x
+    msg.pose.position.y = y
+    msg.pose.orientation.z = math.sin(0.5 * theta)
+    msg.pose.orientation.w = math.cos(0.5 * theta)
+
+
+class SimNode(Node):
+    """Translate between ROS and the `World` core; lockstep or realtime."""
+
+    def __init__(self, **kwargs):
+        """Declare parameters, start the first episode, create the interfaces."""
+        super().__init__('sim', **kwargs)
+        self.settings = declare_settings(self, WORLD_SETTINGS + NODE_SETTINGS)
+        self.add_on_set_parameters_callback(
+            validating_callback(WORLD_SETTINGS + NODE_SETTINGS, self._check_change))
+        self.world = World(WorldConfig.from_mapping(self.settings))
+        self.world_config_dirty = False
+        self.period_ns = round(self.world.config.control_period * 1e9)
+        # Simulation time runs on across episodes, so /clock never goes backwards.
+        self.clock_ns = 0
+        self.episode_start_ns = 0
+
+        self.state_pub = self.create_publisher(WorldState, 'world_state', world_state_qos())
+        self.robot_pub = self.create_publisher(PoseStamped, 'robot/pose', 10)
+        self.ball_pub = self.create_publisher(PoseStamped, 'ball/pose', 10)
+        self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.create_subscription(Twist, 'cmd_vel', self._on_command, command_qos())
+        self.create_service(ResetEpisode, '~/reset', self._on_reset)
+        self._state_msg = WorldState()
+        self._state_msg.header.frame_id = FRAME_ID
+        self._robot_msg = PoseStamped()
+        self._robot_msg.header.frame_id = FRAME_ID
+        self._ball_msg = PoseStamped()
+        self._ball_msg.header.frame_id = FRAME_ID
+        self._clock_msg = Clock()
+
+        self.latest_command = (0.0, 0.0)
+        self.last_command_ns = None
+        self.timer = None
+        self.world.reset(seed=self.settings['seed'], max_steps=self.settings['max_steps'])
+        self._apply_mode(self.settings['mode'])
+        self._publish(self.world.last_state)
+        config = self.world.config
+        mode = self.settings['mode']
+        self.get_logger().info(
+            f'simulating a {config.field_length} m x {config.field_width} m field in {mode} '
+            f'mode, control period {config.control_period:.4f} s')
+
+    # -- parameters ------------------------------------------------------------------------
+
+    def _check_change(self, changes):
+        merged = dict(self.settings, **changes)
+        try:
+            WorldConfig.from_mapping(merged)
+        except ValueError as error:
+            return str(error)
+        self.settings = merged
+        if any(name in WorldConfig.__dataclass_fields__ for name in changes):
+            self.world_config_dirty = True  # applied at the next reset
+        if 'mode' in changes:
+            self._apply_mode(changes['mode'])
+        return None
+
+    def _apply_mode(self, mode):
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+            self.timer = None
+        if mode == 'realtime':
+            self.timer = self.create_timer(self.world.config.control_period, self._on_timer)
+
+    # -- stepping --------------------------------------------------------------------------
+
+    def _on_command(self, msg):
+        command = (msg.linear.x, msg.angular.z)
+        if self.settings['mode'] == 'lockstep':
+            if not self.world.done:
+                self._step(*command)
+        else:
+            self.latest_command = command
+            self.last_command_ns = self.get_clock().now().nanoseconds
+
+    def _on_timer(self):
+        if self.world.done:
+            return
+        now = self.get_clock().now().nanoseconds
+        timeout_ns = self.settings['command_timeout'] * 1e9
+        if self.last_command_ns is None or now - self.last_command_ns > timeout_ns:
+            self.latest_command = (0.0, 0.0)  # no command for a while: stop the robot
+        self._step(*self.latest_command)
+
+    def _step(self, linear, angular):
+        state, problem = self.world.step(linear, angular)
+        if problem:
+            self.get_logger().warning(problem, throttle_duration_sec=1.0)
+        self.clock_ns += self.period_ns
+        self._publish(state)
+
+    def _publish(self, state):
+        self._state_msg = fill_world_state(self._state_msg, state, self.clock_ns)
+        self.state_pub.publish(self._state_msg)
+        stamp = self._state_msg.header.stamp
+        _fill_pose(self._robot_msg, stamp, state.robot_x, state.robot_y, state.robot_theta)
+        self.robot_pub.publish(self._robot_msg)
+        _fill_pose(self._ball_msg, stamp, state.ball_x, state.ball_y, 0.0)
+        self.ball_pub.publish(self._ball_msg)
+        if self.settings['publish_clock']:
+            self._clock_msg.clock = stamp
+            self.clock_pub.publish(self._clock_msg)
+
+    # -- reset -----------------------------------------------------------------------------
+
+    def _on_reset(self, request, response):
+        if self.world_config_dirty:
+            self.world = World(WorldConfig.from_mapping(self.settings))
+            self.period_ns = round(self.world.config.control_period * 1e9)
+            self.world_config_dirty = False
+            self._apply_mode(self.settings['mode'])
+        poses = {}
+        if request.use_poses:
+            poses = {'robot': Pose(request.robot.x, request.robot.y, request.robot.theta),
+                     'ball': Pose(request.ball.x, request.ball.y)}
+        try:
+            state = self.world.reset(seed=request.seed, episode=request.episode,
+                                     max_steps=request.max_steps, **poses)
+        except ResetError as error:
+            response.success = False
+            response.message = str(error)
+            self.get_logger().warning(f'reset refused: {error}')
+            return response
+        self.latest_command = (0.0, 0.0)
+        self.last_command_ns = None
+        self._publish(state)
+        response.success = True
+        response.message = f'episode {request.episode} started'
+        response.state = fill_world_state(WorldState(), state, self.clock_ns)
+        response.state.header.frame_id = FRAME_ID
+        return response
+
+
+def main(args=None):
+    """Run the sim node until shut down."""
+    return spin_node(SimNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

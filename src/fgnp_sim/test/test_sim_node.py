@@ -1,0 +1,235 @@
+"""The sim node over real DDS: reset, lockstep, done, namespaces, /clock, bad input."""
+
+import math
+import time
+
+from fgnp_msgs.msg import WorldState
+from fgnp_msgs.srv import ResetEpisode
+from fgnp_sim.sim_node import SimNode, world_state_qos
+from geometry_msgs.msg import Pose2D, Twist
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rosgraph_msgs.msg import Clock
+
+TIMEOUT = 20.0  # s; a failing condition gives up after this (never a measured time)
+
+
+class Client:
+    """A test-side node: a service client, a cmd_vel publisher and state subscribers."""
+
+    def __init__(self, executor, namespace):
+        self.node = rclpy.create_node('sim_test_client', namespace=namespace)
+        executor.add_node(self.node)
+        self.executor = executor
+        self.states = []
+        self.clocks = []
+        self.node.create_subscription(WorldState, 'world_state', self.states.append,
+                                      world_state_qos())
+        self.node.create_subscription(Clock, '/clock', self.clocks.append, 100)
+        self.cmd = self.node.create_publisher(Twist, 'cmd_vel', 100)
+        self.reset_client = self.node.create_client(ResetEpisode, 'sim/reset')
+
+    def wait_for(self, condition, what):
+        deadline = time.monotonic() + TIMEOUT
+        while not condition():
+            assert time.monotonic() < deadline, f'timed out waiting for {what}'
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def wait_for_connections(self):
+        self.wait_for(lambda: self.reset_client.service_is_ready(), 'the reset service')
+        self.wait_for(lambda: self.cmd.get_subscription_count() > 0, 'a cmd_vel subscriber')
+        self.wait_for(lambda: self.node.count_publishers('world_state') > 0, 'world_state')
+
+    def reset(self, **fields):
+        request = ResetEpisode.Request()
+        for name, value in fields.items():
+            setattr(request, name, value)
+        future = self.reset_client.call_async(request)
+        self.wait_for(future.done, 'the reset response')
+        return future.result()
+
+    def send(self, linear, angular=0.0):
+        msg = Twist()
+        msg.linear.x = float(linear)
+        msg.angular.z = float(angular)
+        self.cmd.publish(msg)
+
+    def episode_states(self, episode):
+        return [s for s in self.states if s.episode == episode]
+
+    def drive_lockstep(self, episode, commands):
+        """Send one command per state of the episode, as a lockstep controller does."""
+        for i, command in enumerate(commands):
+            self.wait_for(lambda: len(self.episode_states(episode)) > i, f'state {i}')
+            self.send(*command)
+        self.wait_for(lambda: len(self.episode_states(episode)) > len(commands),
+                      'the last state')
+        return self.episode_states(episode)
+
+
+@pytest.fixture(scope='module')
+def ros():
+    rclpy.init()
+    yield
+    rclpy.try_shutdown()
+
+
+@pytest.fixture
+def executor(ros):
+    executor = SingleThreadedExecutor()
+    yield executor
+    for node in executor.get_nodes():
+        executor.remove_node(node)
+        node.destroy_node()
+    executor.shutdown()
+
+
+def start_sim(executor, namespace, **parameters):
+    overrides = [Parameter(k, value=v) for k, v in parameters.items()]
+    node = SimNode(namespace=namespace, parameter_overrides=overrides)
+    executor.add_node(node)
+    return node
+
+
+@pytest.fixture
+def lockstep(executor):
+    start_sim(executor, '/t_lock', mode='lockstep')
+    client = Client(executor, '/t_lock')
+    client.wait_for_connections()
+    return client
+
+
+def test_reset_random_and_given_poses(lockstep):
+    first = lockstep.reset(episode=1, seed=42, max_steps=100)
+    again = lockstep.reset(episode=2, seed=42, max_steps=100)
+    assert first.success and again.success
+    assert first.state.step == 0 and first.state.episode == 1
+    assert (first.state.robot.x, first.state.robot.y, first.state.ball.x) == \
+        (again.state.robot.x, again.state.robot.y, again.state.ball.x)
+    assert abs(first.state.robot.x) <= 0.65 and abs(first.state.robot.y) <= 0.55
+    other = lockstep.reset(episode=3, seed=43)
+    assert other.state.robot.x != first.state.robot.x
+    given = lockstep.reset(episode=4, use_poses=True, robot=Pose2D(x=0.1, y=-0.2, theta=1.0),
+                           ball=Pose2D(x=-0.3, y=0.4))
+    assert given.success, given.message
+    assert (given.state.robot.x, given.state.robot.y) == pytest.approx((0.1, -0.2))
+    assert given.state.robot.theta == pytest.approx(1.0)
+    assert (given.state.ball.x, given.state.ball.y) == pytest.approx((-0.3, 0.4))
+    assert given.state.header.frame_id == 'field'
+
+
+def test_lockstep_publishes_one_state_per_command_plus_one(lockstep):
+    assert lockstep.reset(episode=7, seed=1, max_steps=0).success
+    states = lockstep.drive_lockstep(7, [(1.0, 0.5)] * 50)
+    for _ in range(20):  # nothing more arrives without a command
+        lockstep.executor.spin_once(timeout_sec=0.01)
+    states = lockstep.episode_states(7)
+    assert len(states) == 51
+    assert [s.step for s in states] == list(range(51))
+    assert states[-1].command.linear.x == 1.0 and states[-1].command.angular.z == 0.5
+    assert not any(s.done for s in states)
+
+
+def test_done_at_max_steps_then_commands_are_ignored(lockstep):
+    assert lockstep.reset(episode=9, seed=5, max_steps=10).success
+    states = lockstep.drive_lockstep(9, [(0.5, 0.0)] * 10)
+    assert [s.done for s in states] == [False] * 10 + [True]
+    for _ in range(5):
+        lockstep.send(0.5)
+    for _ in range(40):
+        lockstep.executor.spin_once(timeout_sec=0.01)
+    assert len(lockstep.episode_states(9)) == 11
+
+
+def test_clock_advances_by_control_period_per_step(lockstep):
+    assert lockstep.reset(episode=11, seed=2).success
+    states = lockstep.drive_lockstep(11, [(0.2, 0.0)] * 5)
+    stamps = [s.header.stamp.sec * 10**9 + s.header.stamp.nanosec for s in states]
+    period = round(1e9 / 60)
+    assert [b - a for a, b in zip(stamps, stamps[1:])] == [period] * 5
+
+    def clock_stamps():
+        return [c.clock.sec * 10**9 + c.clock.nanosec for c in lockstep.clocks]
+
+    lockstep.wait_for(lambda: stamps[-1] in clock_stamps(), '/clock')
+    assert [t for t in clock_stamps() if t >= stamps[0]] == stamps
+
+
+def test_bad_poses_are_refused_and_the_node_keeps_serving(lockstep):
+    bad = lockstep.reset(episode=12, use_poses=True, robot=Pose2D(x=2.0, y=0.0),
+                         ball=Pose2D(x=0.0, y=0.0))
+    assert not bad.success and 'not inside the field' in bad.message
+    overlap = lockstep.reset(episode=12, use_poses=True, robot=Pose2D(x=0.0, y=0.0),
+                             ball=Pose2D(x=0.01, y=0.0))
+    assert not overlap.success and 'overlaps' in overlap.message
+    nan = lockstep.reset(episode=12, use_poses=True, robot=Pose2D(x=float('nan')),
+                         ball=Pose2D(x=0.3))
+    assert not nan.success and 'finite' in nan.message
+    good = lockstep.reset(episode=13, seed=3)
+    assert good.success
+    assert len(lockstep.drive_lockstep(13, [(0.3, 0.0)] * 3)) == 4
+
+
+def test_nan_and_huge_commands_keep_the_state_finite(lockstep):
+    assert lockstep.reset(episode=14, seed=4).success
+    commands = [(float('nan'), 0.0), (float('inf'), -float('inf')), (1e308, 1e308)] * 3
+    states = lockstep.drive_lockstep(14, commands)
+    for state in states:
+        values = (state.robot.x, state.robot.y, state.robot.theta, state.ball.x,
+                  state.command.linear.x, state.command.angular.z)
+        assert all(math.isfinite(v) for v in values)
+        assert abs(state.command.linear.x) <= 2.0
+
+
+def test_invalid_parameters_are_refused_with_the_reason(lockstep):
+    client = AsyncParameterClient(lockstep.node, '/t_lock/sim')
+    lockstep.wait_for(lambda: client.services_are_ready(), 'parameter services')
+    future = client.set_parameters([Parameter('ball_mode', value='rolling'),
+                                    Parameter('control_period', value=-1.0)])
+    lockstep.wait_for(future.done, 'set_parameters')
+    results = future.result().results
+    assert not results[0].successful and 'one of passive, kicked' in results[0].reason
+    assert not results[1].successful
+    future = client.set_parameters([Parameter('max_steps', value=25)])
+    lockstep.wait_for(future.done, 'set_parameters')
+    assert future.result().results[0].successful
+
+
+def test_two_namespaced_simulators_do_not_interfere(executor):
+    start_sim(executor, '/t_ns0', mode='lockstep')
+    start_sim(executor, '/t_ns1', mode='lockstep')
+    first = Client(executor, '/t_ns0')
+    second = Client(executor, '/t_ns1')
+    first.wait_for_connections()
+    second.wait_for_connections()
+    a = first.reset(episode=1, seed=10)
+    b = second.reset(episode=1, seed=11)
+    assert a.state.robot.x != b.state.robot.x
+    states = first.drive_lockstep(1, [(1.0, 0.0)] * 20)
+    assert states[-1].robot.x != states[0].robot.x or states[-1].robot.y != states[0].robot.y
+    for _ in range(20):
+        executor.spin_once(timeout_sec=0.01)
+    assert len(second.episode_states(1)) == 1  # the other simulator did not step
+    assert second.episode_states(1)[0].robot.x == b.state.robot.x
+
+
+def test_realtime_steps_on_its_timer_and_stops_without_commands(executor):
+    start_sim(executor, '/t_rt', mode='realtime', command_timeout=0.2)
+    client = Client(executor, '/t_rt')
+    client.wait_for_connections()
+    reply = client.reset(episode=5, seed=8, max_steps=0)
+    assert reply.success
+    client.wait_for(lambda: len(client.episode_states(5)) > 5, 'timer steps')
+    for _ in range(10):
+        client.send(1.0, 0.0)
+        client.executor.spin_once(timeout_sec=0.02)
+    client.wait_for(lambda: any(abs(s.robot_velocity.linear.x) + abs(s.robot_velocity.linear.y)
+                                > 0.1 for s in client.episode_states(5)), 'motion')
+    # No command for longer than the timeout: the robot is commanded to stop.
+    client.wait_for(lambda: client.episode_states(5)[-1].command.linear.x == 0.0
+                    and len(client.episode_states(5)) > 60, 'the stop')
+    steps = [s.step for s in client.episode_states(5)]
+    assert steps == list(range(steps[0], steps[0] + len(steps)))

@@ -1,0 +1,206 @@
+"""Physics core: drive, turn, walls, ball, determinism and bad input (no ROS)."""
+
+import math
+
+from fgnp_sim.parameters import WorldConfig
+from fgnp_sim.world import Pose, ResetError, sanitise_command, wheel_speeds, World
+import numpy as np
+import pytest
+
+
+def drive(world, linear, angular, steps):
+    states = []
+    for _ in range(steps):
+        state, _ = world.step(linear, angular)
+        states.append(state)
+    return states
+
+
+def test_straight_line_speed_matches_command():
+    world = World()
+    world.reset(robot=Pose(-0.6, 0.0, 0.0), ball=Pose(0.0, 0.5))
+    states = drive(world, 1.0, 0.0, 45)  # 0.75 s: accelerated, still short of the wall
+    late = states[-10:]
+    for state in late:
+        speed = math.hypot(state.robot_vx, state.robot_vy)
+        assert speed == pytest.approx(1.0, rel=0.05)
+        assert abs(state.robot_vy) < 1e-6  # along the heading: no sideways slide
+    travelled = late[-1].robot_x - late[0].robot_x
+    assert travelled == pytest.approx(1.0 * 9 / 60, rel=0.05)
+
+
+def test_robot_accelerates_within_the_motor_limit():
+    config = WorldConfig()
+    world = World(config)
+    world.reset(robot=Pose(-0.6, 0.0, 0.0), ball=Pose(0.0, 0.5))
+    state, _ = world.step(2.0, 0.0)
+    assert state.robot_vx <= config.max_acceleration * config.control_period + 1e-9
+    assert state.robot_vx > 0.0
+
+
+def test_turn_rate_matches_command():
+    world = World()
+    world.reset(robot=Pose(0.0, 0.0, 0.0), ball=Pose(0.5, 0.5))
+    states = drive(world, 0.0, 3.0, 60)
+    for state in states[-20:]:
+        assert state.robot_omega == pytest.approx(3.0, rel=0.05)
+    turned = states[-1].robot_theta - states[-21].robot_theta
+    assert math.remainder(turned, 2 * math.pi) == pytest.approx(3.0 * 20 / 60, rel=0.05)
+
+
+def test_wheel_limit_keeps_curvature():
+    left, right = wheel_speeds(2.0, 20.0, 0.065, 2.0)
+    assert max(abs(left), abs(right)) == pytest.approx(2.0)
+    assert (right - left) / 0.065 / ((left + right) / 2) == pytest.approx(20.0 / 2.0)
+
+
+@pytest.mark.parametrize('heading', [0.0, math.pi / 2, math.pi, -math.pi / 2, 0.7])
+def test_robot_driven_into_a_wall_stays_inside_with_contact(heading):
+    world = World()
+    ball = Pose(-0.6 * math.cos(heading), -0.5 * math.sin(heading))
+    world.reset(robot=Pose(0.0, 0.0, heading), ball=ball)
+    states = drive(world, 2.0, 0.0, 600)  # 10 s at full speed
+    half = world.config.robot_size / 2
+    for state in states:
+        assert abs(state.robot_x) < world.half_length - half * 0.9
+        assert abs(state.robot_y) < world.half_width - half * 0.9
+    assert states[-1].wall_contact
+    assert sum(s.wall_contact for s in states) > 300
+
+
+def test_no_wall_contact_in_open_field():
+    world = World()
+    world.reset(robot=Pose(0.0, 0.0, 0.0), ball=Pose(0.5, 0.5))
+    assert not any(s.wall_contact for s in drive(world, 0.5, 0.0, 30))
+
+
+def test_a_hit_moves_the_ball():
+    world = World()
+    world.reset(robot=Pose(-0.4, 0.0, 0.0), ball=Pose(0.0, 0.0))
+    states = drive(world, 1.0, 0.0, 30)
+    assert states[-1].ball_x > 0.05
+    assert max(s.ball_vx for s in states) > 0.5
+
+
+def test_ball_rolls_to_a_stop_and_bounces_off_walls():
+    world = World()
+    world.reset(robot=Pose(-0.6, -0.5, 0.0), ball=Pose(0.5, 0.0))
+    world.ball_body.velocity = (1.5, 0.0)
+    states = drive(world, 0.0, 0.0, 600)
+    assert min(s.ball_vx for s in states) < -0.5  # came back off the east wall
+    assert math.hypot(states[-1].ball_vx, states[-1].ball_vy) < 1e-3
+
+
+def test_passive_ball_stays_put():
+    world = World()
+    world.reset(robot=Pose(-0.6, -0.5, 0.0), ball=Pose(0.3, 0.2))
+    states = drive(world, 0.0, 0.0, 100)
+    assert (states[-1].ball_x, states[-1].ball_y) == (0.3, 0.2)
+
+
+def test_kicked_ball_moves_from_the_seed():
+    world = World(WorldConfig(ball_mode='kicked', kick_rate=5.0))
+    world.reset(seed=3, robot=Pose(-0.6, -0.5, 0.0), ball=Pose(0.3, 0.2))
+    states = drive(world, 0.0, 0.0, 200)
+    assert math.hypot(states[-1].ball_x - 0.3, states[-1].ball_y - 0.2) > 0.01
+
+
+def run_episode(seed, config=None, steps=1000):
+    world = World(config)
+    states = [world.reset(seed=seed, max_steps=steps)]
+    rng = np.random.default_rng(seed + 100)
+    commands = rng.uniform([-2.0, -10.0], [2.0, 10.0], size=(steps, 2))
+    for linear, angular in commands:
+        states.append(world.step(float(linear), float(angular))[0])
+    return states
+
+
+@pytest.mark.parametrize('ball_mode', ['passive', 'kicked'])
+def test_same_seed_and_commands_give_identical_states(ball_mode):
+    config = WorldConfig(ball_mode=ball_mode)
+    first = run_episode(7, config)
+    second = run_episode(7, config)
+    assert first == second
+    assert first[-1].done and not first[-2].done
+    assert run_episode(8, config) != first
+
+
+def test_random_starts_keep_clearances():
+    world = World()
+    for seed in range(200):
+        state = world.reset(seed=seed)
+        for x, y in ((state.robot_x, state.robot_y), (state.ball_x, state.ball_y)):
+            assert world.half_length - abs(x) >= 0.10
+            assert world.half_width - abs(y) >= 0.10
+        assert math.hypot(state.ball_x - state.robot_x, state.ball_y - state.robot_y) >= 0.30
+
+
+@pytest.mark.parametrize('linear, angular', [
+    (float('nan'), 0.0), (0.0, float('nan')), (float('inf'), 1.0), (-float('inf'), 0.0),
+    (1e300, -1e300), (5.0, 0.0),
+])
+def test_bad_commands_never_reach_pymunk(linear, angular):
+    world = World()
+    world.reset(robot=Pose(0.0, 0.0, 0.0), ball=Pose(0.5, 0.5))
+    for _ in range(30):
+        state, problem = world.step(linear, angular)
+        assert problem is not None
+        assert all(math.isfinite(v) for v in state[2:15])
+    assert abs(state.command_linear) <= world.config.max_linear_speed
+    assert abs(state.command_angular) <= world.config.max_angular_speed
+
+
+def test_sanitise_command():
+    assert sanitise_command(1.0, -2.0, 2.0, 20.0) == (1.0, -2.0, None)
+    assert sanitise_command(float('nan'), 30.0, 2.0, 20.0)[:2] == (0.0, 20.0)
+    assert sanitise_command(-3.0, float('-inf'), 2.0, 20.0)[:2] == (-2.0, 0.0)
+
+
+@pytest.mark.parametrize('robot, ball, reason', [
+    (Pose(0.9, 0.0, 0.0), Pose(0.0, 0.0), 'robot'),
+    (Pose(0.0, 0.0, 0.0), Pose(0.0, 0.66), 'ball'),
+    (Pose(0.73, 0.0, math.pi / 4), Pose(0.0, 0.0), 'robot'),
+    (Pose(0.0, 0.0, 0.0), Pose(0.03, 0.0), 'overlaps'),
+    (Pose(float('nan'), 0.0, 0.0), Pose(0.3, 0.0), 'finite'),
+    (Pose(0.0, 0.0, float('inf')), Pose(0.3, 0.0), 'finite'),
+])
+def test_impossible_poses_are_refused_with_the_reason(robot, ball, reason):
+    world = World()
+    with pytest.raises(ResetError, match=reason):
+        world.reset(robot=robot, ball=ball)
+
+
+def test_a_refused_reset_keeps_the_previous_episode():
+    world = World()
+    world.reset(robot=Pose(0.0, 0.0, 0.0), ball=Pose(0.5, 0.5))
+    drive(world, 1.0, 0.0, 30)
+    before = world.last_state
+    with pytest.raises(ResetError):
+        world.reset(robot=Pose(0.0, 0.0, 0.0), ball=Pose(0.0, 0.0))
+    assert world.last_state == before
+    state, _ = world.step(1.0, 0.0)
+    assert state.step == 31
+    assert state.robot_x > before.robot_x > 0.2
+
+
+def test_pose_touching_the_wall_is_allowed():
+    world = World()
+    state = world.reset(robot=Pose(0.75 - 0.0376, 0.0, 0.0), ball=Pose(0.0, 0.0))
+    assert state.robot_x == pytest.approx(0.7124)
+
+
+def test_fresh_space_per_episode():
+    world = World()
+    world.reset(seed=1)
+    first = world.space
+    world.reset(seed=1)
+    assert world.space is not first
+
+
+def test_corner_triangles_keep_the_robot_out_of_the_corner():
+    world = World(WorldConfig(corner_triangles=True))
+    world.reset(robot=Pose(0.5, 0.4, math.atan2(1.3, 1.5)), ball=Pose(-0.5, -0.5))
+    states = drive(world, 1.0, 0.0, 240)
+    corner_distance = abs(states[-1].robot_x - 0.75) + abs(states[-1].robot_y - 0.65)
+    assert corner_distance > 0.07
+    assert any(s.wall_contact for s in states)
