@@ -9,6 +9,7 @@ find_package(std_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/WorldState.msg"
   "msg/GenerationStats.msg"
+  "msg/ActiveNode.msg"
   "srv/ResetEpisode.srv"
   "srv/LoadGenome.srv"
   DEPENDENCIES geometry_msgs std_msgs

@@ -15,6 +15,8 @@ nearest_wall       index      which wall is closest to the robot centre: 0 N (+y
 distance_to_wall   m          robot centre to that wall
 angle_from_wall    rad        robot heading relative to the direction from the robot straight
                               to the nearest wall, in (-pi, pi]; |angle| >= pi/2 faces away
+heading            rad        the robot's yaw in the field frame, in (-pi, pi]
+wall_distances     m          robot centre to the N, E, S and W walls
 =================  =========  ===========================================================
 """
 
@@ -39,17 +41,14 @@ class Observation(NamedTuple):
     nearest_wall: int
     distance_to_wall: float
     angle_from_wall: float
+    heading: float
+    wall_distances: tuple
 
 
 def wrap_angle(angle):
     """Wrap an angle (rad) into (-pi, pi]."""
     wrapped = math.remainder(angle, _TWO_PI)
     return math.pi if wrapped == -math.pi else wrapped
-
-
-def wall_distances(x, y, half_length, half_width):
-    """Distances (m) from a point to the N, E, S and W walls."""
-    return (half_width - y, half_length - x, y + half_width, x + half_length)
 
 
 def observe(robot_x, robot_y, robot_theta, ball_x, ball_y, half_length, half_width):
@@ -61,7 +60,8 @@ def observe(robot_x, robot_y, robot_theta, ball_x, ball_y, half_length, half_wid
                  robot_y + half_width, robot_x + half_length)
     wall = distances.index(min(distances))
     return Observation(angle_to_ball, math.hypot(dx, dy), wall, distances[wall],
-                       wrap_angle(robot_theta - WALL_DIRECTIONS[wall]))
+                       wrap_angle(robot_theta - WALL_DIRECTIONS[wall]), wrap_angle(robot_theta),
+                       distances)
 
 
 def wrap_angles(angles):

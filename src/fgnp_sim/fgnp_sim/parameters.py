@@ -35,6 +35,10 @@ class Setting:
             if not isinstance(value, bool):
                 return f'{self.name} must be true or false, got {value!r}'
             return None
+        if isinstance(self.default, str):
+            if not isinstance(value, str):
+                return f'{self.name} must be a string, got {value!r}'
+            return None
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             return f'{self.name} must be a number, got {value!r}'
         if self.integer and not float(value).is_integer():

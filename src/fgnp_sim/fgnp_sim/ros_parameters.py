@@ -14,7 +14,7 @@ def descriptor(setting):
     result = ParameterDescriptor(description=setting.description + unit)
     if setting.choices is not None:
         result.additional_constraints = 'one of: ' + ', '.join(setting.choices)
-    elif isinstance(setting.default, bool):
+    elif isinstance(setting.default, (bool, str)):
         pass
     elif setting.integer:
         result.integer_range = [IntegerRange(

@@ -1,0 +1,189 @@
+"""
+The `controller` node: a GNP individual driving the simulator over ROS.
+
+`ros2 run fgnp_controller run --genome best.json [--epsilon E] [--no-learn] [--seed S]`
+
+Subscribes `world_state`, publishes `cmd_vel`: exactly one command for each state that is not
+`done` (so it drives a lockstep simulator, and follows a realtime one). Publishes
+`~/active_node` at every step. Service `~/load_genome` swaps the genome between episodes.
+"""
+
+import argparse
+import sys
+
+from fgnp_msgs.msg import ActiveNode, WorldState
+from fgnp_msgs.srv import LoadGenome
+from fgnp_sim.observation import observe
+from fgnp_sim.parameters import Setting
+from fgnp_sim.ros_main import spin_node
+from fgnp_sim.ros_parameters import declare_settings, validating_callback
+from fgnp_sim.sim_node import command_qos, world_state_qos
+from geometry_msgs.msg import Twist
+import numpy as np
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+import rclpy.utilities
+
+from . import genome as genomes
+from .interpreter import MAX, Program, SAMPLE
+
+SETTINGS = (
+    Setting('genome', '', '', 'Genome JSON file to run; empty: wait for ~/load_genome.'),
+    Setting('epsilon', 0.05, '', 'Exploration rate of the Fuzzy-RL nodes when learning.',
+            low=0.0, high=1.0),
+    Setting('learn', True, '', 'Online Fuzzy-RL learning (test mode); false: greedy.'),
+    Setting('seed', 0, '', 'Base seed of branch draws and exploration, per episode.',
+            low=0, high=2 ** 63 - 1, integer=True),
+    Setting('branch_mode', SAMPLE, '', 'sample: draw fuzzy branches; max: largest degree.',
+            choices=(SAMPLE, MAX)),
+    Setting('max_angular_speed', 20.0, 'rad/s', 'Turn-rate limit of the commands.',
+            low=0.01, high=200.0),
+    Setting('field_length', 1.5, 'm', 'Field length, for the wall observations.',
+            low=0.5, high=10.0),
+    Setting('field_width', 1.3, 'm', 'Field width, for the wall observations.',
+            low=0.5, high=10.0),
+    Setting('save_model', '', '', 'Write the online-learned Fuzzy-RL model here after '
+            'every episode; empty: do not.'),
+)
+
+
+class ControllerNode(Node):
+    """Translate world_state into cmd_vel through a Program (the ROS-free interpreter)."""
+
+    def __init__(self, **kwargs):
+        """Declare parameters, load the start-up genome if one is given, create interfaces."""
+        super().__init__('controller', **kwargs)
+        self.settings = declare_settings(self, SETTINGS)
+        self.add_on_set_parameters_callback(validating_callback(SETTINGS, self._on_change))
+        self.half_length = 0.5 * self.settings['field_length']
+        self.half_width = 0.5 * self.settings['field_width']
+        self.program = None
+        self.pending_seed = None
+        self.episode = None
+        self.last_step = -1
+        if self.settings['genome']:
+            document = genomes.load(self.settings['genome'])
+            self.program = self._build(document, self.settings['learn'],
+                                       self.settings['epsilon'])
+        self.cmd_pub = self.create_publisher(Twist, 'cmd_vel', command_qos())
+        self.active_pub = self.create_publisher(ActiveNode, '~/active_node', 100)
+        self.create_subscription(WorldState, 'world_state', self._on_state, world_state_qos())
+        self.create_service(LoadGenome, '~/load_genome', self._on_load_genome)
+        self._cmd = Twist()
+        self._active = ActiveNode()
+        if self.program is None:
+            self.get_logger().info('no genome yet: waiting for ~/load_genome')
+        else:
+            path = self.settings['genome']
+            self.get_logger().info(f'running {path} ({len(self.program.ids)} nodes)')
+
+    def _on_change(self, changes):
+        self.settings = dict(self.settings, **changes)
+        return None
+
+    def _build(self, document, learn, epsilon):
+        return Program(document, learn=learn, epsilon=epsilon,
+                       branch_mode=self.settings['branch_mode'],
+                       max_angular_speed=self.settings['max_angular_speed'],
+                       record_trace=False)
+
+    def _on_load_genome(self, request, response):
+        problem = None
+        if not 0.0 <= request.epsilon <= 1.0:  # also false for NaN
+            problem = f'epsilon must be in [0, 1], got {request.epsilon}'
+        else:
+            try:
+                document = genomes.loads(request.genome_json)
+                program = self._build(document, request.learn, request.epsilon)
+            except (genomes.GenomeError, ValueError) as error:
+                problem = str(error)
+        if problem:
+            response.success = False
+            response.message = problem
+            self.get_logger().warning(f'genome refused, keeping the old one: {problem}')
+            return response
+        self.program = program
+        self.pending_seed = request.seed  # the next episode draws from exactly this seed
+        self.episode = None
+        response.success = True
+        response.message = f'loaded a genome of {len(program.ids)} nodes'
+        return response
+
+    def _on_state(self, msg):
+        program = self.program
+        if program is None:
+            return
+        if msg.step == 0 or msg.episode != self.episode:
+            if msg.episode == self.episode and self.last_step == 0:
+                return  # step 0 of this episode was answered already
+            self._start_episode(msg.episode)
+        elif msg.step <= self.last_step:
+            return  # answered already, or a stale state
+        self.last_step = msg.step
+        observation = observe(msg.robot.x, msg.robot.y, msg.robot.theta, msg.ball.x,
+                              msg.ball.y, self.half_length, self.half_width)
+        if msg.done:
+            program.finish(observation)
+            self._save_model()
+            return
+        linear, angular = program.step(observation)
+        self._cmd.linear.x = linear
+        self._cmd.angular.z = angular
+        self.cmd_pub.publish(self._cmd)
+        active = self._active
+        active.header = msg.header
+        active.episode = msg.episode
+        active.step = msg.step
+        active.node_id, active.node_type = program.active_node()
+        self.active_pub.publish(active)
+
+    def _start_episode(self, episode):
+        if self.pending_seed is not None:
+            seed, self.pending_seed = self.pending_seed, None
+        else:
+            seed = np.random.SeedSequence([self.settings['seed'], episode])
+        self.program.reset(seed)
+        self.episode = episode
+        self.last_step = -1
+
+    def _save_model(self):
+        path = self.settings['save_model']
+        if path and self.program is not None and self.program.learn_online:
+            self.program.model.save(path)
+            self.get_logger().info(f'saved the learned Fuzzy-RL model to {path}')
+
+
+def parse_arguments(argv):
+    """Parse the command-line options (the ROS arguments are left to rclpy)."""
+    parser = argparse.ArgumentParser(
+        prog='ros2 run fgnp_controller run',
+        description='Drive the simulator with a GNP genome.')
+    parser.add_argument('--genome', help='genome JSON file (e.g. best.json)')
+    parser.add_argument('--epsilon', type=float, help='exploration rate when learning, [0, 1]')
+    parser.add_argument('--no-learn', action='store_true',
+                        help='greedy, frozen Fuzzy-RL nodes (as during evolution)')
+    parser.add_argument('--seed', type=int, help='base seed of branch draws and exploration')
+    parser.add_argument('--save-model', help='write the online-learned model here')
+    return parser.parse_args(argv)
+
+
+def main(args=None):
+    """Run the controller node until shut down."""
+    argv = sys.argv if args is None else args
+    options = parse_arguments(rclpy.utilities.remove_ros_args(argv)[1:])
+    overrides = []
+    if options.genome is not None:
+        overrides.append(Parameter('genome', value=options.genome))
+    if options.epsilon is not None:
+        overrides.append(Parameter('epsilon', value=float(options.epsilon)))
+    if options.no_learn:
+        overrides.append(Parameter('learn', value=False))
+    if options.seed is not None:
+        overrides.append(Parameter('seed', value=options.seed))
+    if options.save_model is not None:
+        overrides.append(Parameter('save_model', value=options.save_model))
+    return spin_node(lambda: ControllerNode(parameter_overrides=overrides), argv)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,288 @@
+"""
+The genome: a GNP individual as a plain, validated JSON record.
+
+A genome is a dict that follows `schema/genome.schema.json` (format `fgnp-genome`, version 1):
+
+==================  ======================================================================
+key                 meaning
+==================  ======================================================================
+nodes               list of nodes: `id`, `type`; `next` (start and processing nodes),
+                    `branches` (judgement nodes, one per branch), `time` (processing nodes,
+                    control steps, >= 1), optional `params` of the type
+judgement_sets      fuzzy sets per judgement type, e.g. `ball_angle`: five triangles (rad)
+speed_levels        S1..S4 (m/s); the initial level is S1
+speed_thresholds    Db1..Db3 (m) of the speed rule
+steering_gain       1/s: turn rate (rad/s) = steering angle (rad) x gain
+fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
+provenance          where it came from: seed, generation, fitness, config, ...
+==================  ======================================================================
+
+Loading executes nothing (no pickle, no eval); node types come only from the registry
+(`fgnp_controller.nodes`). An invalid document raises `GenomeError` naming the JSON path of
+the first problem. The interpreter (`fgnp_controller.interpreter`) is built from a genome and
+kept apart from it, so the genetic operators work on plain data.
+"""
+
+import copy
+import functools
+import json
+import os
+
+from fgnp_sim.units import cm_to_m, deg_to_rad
+import jsonschema
+
+from . import nodes as node_types
+from .fql import FuzzyQModel, ModelError
+from .jsonio import check_plain, JsonError, parse_json, read_json, write_json_atomic
+
+FORMAT = 'fgnp-genome'
+VERSION = 1
+SCHEMA_PATH = os.path.join(os.path.dirname(__file__), 'schema', 'genome.schema.json')
+DEFAULT_MODEL = 'pursuit_default'
+
+# The paper's settings (Algorithm 1 and Fig. 3), converted to SI here.
+PAPER_SPEED_LEVELS = (0.5, 1.0, 1.5, 2.0)  # m/s, S1..S4
+PAPER_SPEED_THRESHOLDS = tuple(cm_to_m(d) for d in (10, 20, 50))  # m, Db1..Db3
+# Five triangular sets over angle_to_ball forming a strong partition (degrees sum to 1).
+BALL_ANGLE_SETS = (
+    ('far_right', (-180, -180, -45)), ('right', (-90, -45, 0)), ('ahead', (-45, 0, 45)),
+    ('left', (0, 45, 90)), ('far_left', (45, 180, 180)),
+)
+DEFAULT_JUDGEMENT_SETS = {'ball_angle': [
+    {'name': name, 'points': [deg_to_rad(p) for p in points]}
+    for name, points in BALL_ANGLE_SETS]}
+DEFAULT_STEERING_GAIN = 10.0  # 1/s
+
+
+class GenomeError(ValueError):
+    """An invalid genome; `path` is the JSON path of the first problem."""
+
+    def __init__(self, path, message):
+        """Keep the path and the reason; str() gives both."""
+        super().__init__(f'{path}: {message}')
+        self.path = path
+        self.reason = message
+
+
+@functools.lru_cache(maxsize=1)
+def _schema_validator():
+    with open(SCHEMA_PATH) as stream:
+        schema = json.load(stream)
+    return jsonschema.Draft202012Validator(schema)
+
+
+@functools.lru_cache(maxsize=64)
+def _params_validator(type_name):
+    cls = node_types.node_class(type_name)
+    return jsonschema.Draft202012Validator(getattr(cls, 'params_schema', {}))
+
+
+def _first_schema_error(validator, document, prefix='$'):
+    error = jsonschema.exceptions.best_match(validator.iter_errors(document))
+    if error is None:
+        return None
+    path = prefix + error.json_path[1:]
+    return GenomeError(path, error.message if len(error.message) < 300
+                       else error.message[:300] + '...')
+
+
+# -- loading and saving ----------------------------------------------------------------------
+
+def validate(document):
+    """
+    Check a genome document (a dict) and return it; raise GenomeError otherwise.
+
+    Structure comes from the JSON Schema, then the graph: exactly one start node, unique ids,
+    known types, the right branch count, connections to existing non-start nodes, fuzzy sets
+    in order, speed thresholds matching the levels, and a Fuzzy-RL model that resolves.
+    """
+    try:
+        check_plain(document)
+    except JsonError as error:
+        path, _, reason = str(error).partition(': ')
+        raise GenomeError(path, reason) from None
+    error = _first_schema_error(_schema_validator(), document)
+    if error:
+        raise error
+    nodes = document['nodes']
+    ids = {}
+    for index, node in enumerate(nodes):
+        if node['id'] in ids:
+            raise GenomeError(f'$.nodes[{index}].id',
+                              f"duplicate node id {node['id']} (also at "
+                              f"$.nodes[{ids[node['id']]}])")
+        ids[node['id']] = index
+    starts = [i for i, node in enumerate(nodes) if node['type'] == node_types.START]
+    if not starts:
+        raise GenomeError('$.nodes', 'no start node (a node of type "start")')
+    if len(starts) > 1:
+        raise GenomeError(f'$.nodes[{starts[1]}]', 'a second start node')
+    start_id = nodes[starts[0]]['id']
+    sets = document['judgement_sets']
+    for name, type_sets in sets.items():
+        for k, fuzzy_set in enumerate(type_sets):
+            a, b, c = fuzzy_set['points']
+            if not a <= b <= c:
+                raise GenomeError(f'$.judgement_sets.{name}[{k}].points',
+                                  f'a fuzzy set needs a <= b <= c, got {[a, b, c]}')
+    for index, node in enumerate(nodes):
+        _validate_node(node, f'$.nodes[{index}]', ids, start_id, sets)
+    levels, thresholds = document['speed_levels'], document['speed_thresholds']
+    if len(thresholds) != len(levels) - 1:
+        raise GenomeError('$.speed_thresholds', f'{len(levels)} speed levels need '
+                          f'{len(levels) - 1} thresholds, got {len(thresholds)}')
+    if any(b <= a for a, b in zip(thresholds, thresholds[1:])):
+        raise GenomeError('$.speed_thresholds', 'thresholds must increase')
+    try:
+        resolve_model(document)
+    except (ModelError, JsonError) as error:
+        raise GenomeError('$.fuzzy_rl.model', str(error)) from None
+    return document
+
+
+def _validate_node(node, path, ids, start_id, sets):
+    kind = node['type']
+    if kind == node_types.START:
+        required, forbidden = ('next',), ('branches', 'time', 'params')
+    else:
+        try:
+            cls = node_types.node_class(kind)
+        except node_types.UnknownNodeType as error:
+            raise GenomeError(f'{path}.type', str(error)) from None
+        if issubclass(cls, node_types.JudgementNode):
+            required, forbidden = ('branches',), ('next', 'time')
+        else:
+            required, forbidden = ('next', 'time'), ('branches',)
+    for key in required:
+        if key not in node:
+            raise GenomeError(path, f"a {kind} node needs '{key}'")
+    for key in forbidden:
+        if key in node:
+            raise GenomeError(f'{path}.{key}', f"a {kind} node has no '{key}'")
+    if 'branches' in node:
+        want = cls.branch_count(sets)
+        if len(node['branches']) != want:
+            raise GenomeError(f'{path}.branches', f'a {kind} node has {want} branches, '
+                              f"got {len(node['branches'])}")
+        targets = [(f'{path}.branches[{k}]', t) for k, t in enumerate(node['branches'])]
+    else:
+        targets = [(f'{path}.next', node['next'])]
+    for target_path, target in targets:
+        if target not in ids:
+            raise GenomeError(target_path, f'connection to unknown node id {target}')
+        if target == start_id:
+            raise GenomeError(target_path, 'a connection may not lead to the start node')
+    if 'params' in node:
+        error = _first_schema_error(_params_validator(kind), node['params'], f'{path}.params')
+        if error:
+            raise error
+
+
+def loads(text):
+    """Parse and validate genome JSON text; raise GenomeError."""
+    try:
+        document = parse_json(text)
+    except JsonError as error:
+        raise GenomeError('$', str(error)) from None
+    return validate(document)
+
+
+def load(path):
+    """Read and validate a genome file; raise GenomeError (the path names the file)."""
+    try:
+        document = read_json(path)
+    except JsonError as error:
+        raise GenomeError('$', str(error)) from None
+    return validate(document)
+
+
+def dumps(document):
+    """Return a genome's JSON text (indented, no NaN)."""
+    return json.dumps(document, indent=2, allow_nan=False) + '\n'
+
+
+def save(path, document):
+    """Validate and write a genome file atomically."""
+    validate(document)
+    write_json_atomic(path, document)
+
+
+# -- the Fuzzy-RL model -----------------------------------------------------------------------
+
+def models_directory():
+    """Return the directory of installed Fuzzy-RL models (the package's share/models)."""
+    from ament_index_python.packages import get_package_share_directory
+    return os.path.join(get_package_share_directory('fgnp_controller'), 'models')
+
+
+@functools.lru_cache(maxsize=16)
+def installed_model(name):
+    """Return the installed model `name` (cached; copy before learning)."""
+    path = os.path.join(models_directory(), name + '.json')
+    if not os.path.isfile(path):
+        raise ModelError(f"no installed Fuzzy-RL model '{name}' (looked for {path})")
+    return FuzzyQModel.load(path)
+
+
+def resolve_model(document):
+    """Return the FuzzyQModel a genome names or embeds (shared; copy before learning)."""
+    model = document['fuzzy_rl']['model']
+    if isinstance(model, str):
+        return installed_model(model)
+    return FuzzyQModel.from_dict(model)
+
+
+# -- making genomes ---------------------------------------------------------------------------
+
+def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
+                 speed_thresholds=PAPER_SPEED_THRESHOLDS, judgement_sets=None,
+                 steering_gain=DEFAULT_STEERING_GAIN):
+    """Return a genome with the paper's settings and no nodes yet (not valid until filled)."""
+    return {
+        'format': FORMAT, 'version': VERSION, 'nodes': [],
+        'judgement_sets': copy.deepcopy(judgement_sets or DEFAULT_JUDGEMENT_SETS),
+        'speed_levels': list(speed_levels), 'speed_thresholds': list(speed_thresholds),
+        'steering_gain': steering_gain, 'fuzzy_rl': {'model': model},
+    }
+
+
+def random_genome(instances, rng, time_range=(1, 5), **settings):
+    """
+    Return a random valid genome: `instances` maps node type to count, times uniform.
+
+    Node ids are 0 (start) then 1.. in the order of `instances`; every connection goes to a
+    uniformly drawn non-start node; execution times are drawn from `time_range` (inclusive).
+    `settings` are passed to `empty_genome`. Draws come from the numpy Generator `rng` only.
+    """
+    document = empty_genome(**settings)
+    low, high = int(time_range[0]), int(time_range[1])
+    if not 1 <= low <= high:
+        raise ValueError(f'time_range must satisfy 1 <= low <= high, got {time_range}')
+    kinds = [kind for kind, count in instances.items() for _ in range(int(count))]
+    if not kinds:
+        raise ValueError('instances must name at least one node')
+    count = len(kinds) + 1
+    nodes = [{'id': 0, 'type': node_types.START, 'next': int(rng.integers(1, count))}]
+    for node_id, kind in enumerate(kinds, start=1):
+        cls = node_types.node_class(kind)
+        node = {'id': node_id, 'type': kind}
+        if issubclass(cls, node_types.JudgementNode):
+            branches = cls.branch_count(document['judgement_sets'])
+            node['branches'] = rng.integers(1, count, size=branches).tolist()
+        else:
+            node['time'] = int(rng.integers(low, high + 1))
+            node['next'] = int(rng.integers(1, count))
+        nodes.append(node)
+    document['nodes'] = nodes
+    return validate(document)
+
+
+def connection_genes(document):
+    """Return [(node index, key, branch index or None)] of every connection, in order."""
+    genes = []
+    for index, node in enumerate(document['nodes']):
+        if 'branches' in node:
+            genes.extend((index, 'branches', k) for k in range(len(node['branches'])))
+        else:
+            genes.append((index, 'next', None))
+    return genes

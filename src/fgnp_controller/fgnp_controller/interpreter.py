@@ -1,0 +1,170 @@
+"""
+The GNP interpreter: runs a genome one control step at a time.
+
+Per control step (spec section 3):
+
+1. If no processing node is running, follow the graph from the current node: each judgement
+   node chooses a branch in zero time (fuzzy branches are drawn from the episode's seeded
+   generator with probability equal to the normalised membership, or the largest membership
+   wins in `max` mode), until a processing node is reached, which starts its execution time.
+2. The running processing node acts once: it may change the speed (m/s) and the steering
+   angle (rad). After `time` steps it hands over to its `next` node.
+3. The command is the current speed and steering: linear.x = speed (m/s), angular.z =
+   steering x steering_gain (rad/s), clamped to the turn-rate limit.
+
+A chain of judgement nodes longer than the number of nodes (a judgement-only cycle) ends the
+step with the previous command; `guard_events` counts these. The trace holds the id of the
+node active at each step (for a guard event, the judgement node where the chain stopped), and
+`visits` counts how often each node was entered.
+"""
+
+import numpy as np
+
+from . import nodes as node_types
+from .genome import resolve_model
+
+START_KIND, JUDGEMENT_KIND, PROCESSING_KIND = range(3)
+SAMPLE, MAX = 'sample', 'max'
+_UNIFORM_BATCH = 256
+
+
+class Program:
+    """An executable individual built from a validated genome."""
+
+    def __init__(self, genome, learn=False, epsilon=0.0, branch_mode=SAMPLE,
+                 max_angular_speed=20.0, model=None, record_trace=True):
+        """
+        Build the nodes of a genome.
+
+        `learn` and `epsilon`: the Fuzzy-RL nodes explore and learn online (test mode);
+        otherwise they act greedily and never change (evolution). `model` overrides the
+        genome's Fuzzy-RL model; a learning program always works on its own copy.
+        """
+        if branch_mode not in (SAMPLE, MAX):
+            raise ValueError(f"branch_mode must be '{SAMPLE}' or '{MAX}'")
+        self.genome = genome
+        self.sample = branch_mode == SAMPLE
+        self.learn_online = bool(learn)
+        self.max_angular_speed = float(max_angular_speed)
+        self.steering_gain = float(genome['steering_gain'])
+        self.record_trace = record_trace
+        fuzzy_rl = model if model is not None else resolve_model(genome)
+        if learn:
+            fuzzy_rl = fuzzy_rl.copy()
+        self.model = fuzzy_rl
+        sets = {name: tuple(tuple(s['points']) for s in type_sets)
+                for name, type_sets in genome['judgement_sets'].items()}
+        self.context = node_types.NodeContext(
+            tuple(genome['speed_levels']), tuple(genome['speed_thresholds']), sets,
+            fuzzy_rl, bool(learn), float(epsilon))
+        nodes = genome['nodes']
+        self.ids = [node['id'] for node in nodes]
+        self.types = [node['type'] for node in nodes]
+        index = {node_id: i for i, node_id in enumerate(self.ids)}
+        self.kinds, self.impls, self.times, self.next, self.branches = [], [], [], [], []
+        for node in nodes:
+            self.times.append(int(node.get('time', 0)))
+            self.next.append(index[node['next']] if 'next' in node else -1)
+            self.branches.append([index[t] for t in node.get('branches', ())])
+            if node['type'] == node_types.START:
+                self.kinds.append(START_KIND)
+                self.impls.append(None)
+                self.start = len(self.kinds) - 1
+                continue
+            cls = node_types.node_class(node['type'])
+            kind = JUDGEMENT_KIND if issubclass(cls, node_types.JudgementNode) \
+                else PROCESSING_KIND
+            self.kinds.append(kind)
+            self.impls.append(cls(node.get('params', {}), self.context))
+        self.processing = [impl for impl, kind in zip(self.impls, self.kinds)
+                           if kind == PROCESSING_KIND]
+        self.guard_limit = len(nodes)
+        self.reset(0)
+
+    def reset(self, seed):
+        """Start an episode; every draw of the episode comes from `seed` (int or SeedSequence)."""
+        self.rng = np.random.default_rng(seed)
+        self._uniforms = []
+        self._next_uniform = 0
+        for impl in self.processing:
+            impl.reset(self.rng)
+        self.visits = [0] * len(self.kinds)
+        self.visits[self.start] = 1
+        self.current = self.next[self.start]
+        self.remaining = 0
+        self.speed = self.context.speed_levels[0]
+        self.steering = 0.0
+        self.command = (self.speed, 0.0)
+        self.trace = []
+        self.active = self.start
+        self.guard_events = 0
+        self.steps = 0
+        self._learner = None
+
+    def _uniform(self):
+        # Drawn in batches: one generator call per 256 draws, the same sequence either way.
+        i = self._next_uniform
+        if i == len(self._uniforms):
+            self._uniforms = self.rng.random(_UNIFORM_BATCH).tolist()
+            i = 0
+        self._next_uniform = i + 1
+        return self._uniforms[i]
+
+    def step(self, observation):
+        """Run one control step on an Observation; return the (linear m/s, angular rad/s)."""
+        self.steps += 1
+        if self._learner is not None:
+            self._learner.learn(observation)
+            self._learner = None
+        node = self.current
+        if self.remaining == 0:
+            kinds, impls, branches, visits = self.kinds, self.impls, self.branches, self.visits
+            hops = 0
+            while kinds[node] == JUDGEMENT_KIND:
+                visits[node] += 1
+                hops += 1
+                if hops > self.guard_limit:
+                    # A judgement-only cycle: keep the previous command this step.
+                    self.guard_events += 1
+                    self.current = node
+                    self.active = node
+                    if self.record_trace:
+                        self.trace.append(self.ids[node])
+                    return self.command
+                node = branches[node][impls[node].choose(observation, self._uniform,
+                                                         self.sample)]
+            visits[node] += 1
+            self.current = node
+            self.remaining = self.times[node]
+        impl = self.impls[node]
+        change = impl.act(observation)
+        if change.speed is not None:
+            self.speed = change.speed
+        if change.steering is not None:
+            self.steering = change.steering
+        if self.learn_online and impl.learns:
+            self._learner = impl
+        self.remaining -= 1
+        if self.remaining == 0:
+            self.current = self.next[node]
+        self.active = node
+        if self.record_trace:
+            self.trace.append(self.ids[node])
+        limit = self.max_angular_speed
+        angular = min(max(self.steering * self.steering_gain, -limit), limit)
+        self.command = (self.speed, angular)
+        return self.command
+
+    def finish(self, observation):
+        """End the episode on its last observation: a learning node learns from it."""
+        if self._learner is not None:
+            self._learner.learn(observation)
+            self._learner = None
+
+    def active_node(self):
+        """Return (id, type) of the node active at the last step."""
+        return self.ids[self.active], self.types[self.active]
+
+    def visit_counts(self):
+        """Return {node id: visits} of the episode so far."""
+        return dict(zip(self.ids, self.visits))

@@ -1,0 +1,63 @@
+"""Built-in judgement node types: the ball's angle (fuzzy) and the nearest wall (crisp)."""
+
+from fgnp_sim.observation import WALL_NAMES
+
+from . import JudgementNode
+from ..fuzzy import membership
+
+
+class BallAngle(JudgementNode):
+    """
+    Judge `angle_to_ball` (rad) with the genome's fuzzy sets, one branch per set.
+
+    The branch is drawn with probability equal to the normalised membership degree (Sendari
+    et al.); with sampling off, the largest degree wins (the first of equals).
+    """
+
+    type_name = 'ball_angle'
+
+    def __init__(self, params, context):
+        """Take the fuzzy sets for this type from the context."""
+        super().__init__(params, context)
+        self.sets = tuple(context.judgement_sets[self.type_name])
+
+    @classmethod
+    def branch_count(cls, judgement_sets):
+        """Return one branch per fuzzy set of this type."""
+        return len(judgement_sets.get(cls.type_name, ()))
+
+    def choose(self, observation, uniform, sample):
+        """Draw (or pick the largest) branch by membership of angle_to_ball."""
+        x = observation.angle_to_ball
+        degrees = [membership(a, b, c, x) for a, b, c in self.sets]
+        total = sum(degrees)
+        if total <= 0.0:
+            # Sets that leave a gap: the set whose peak is nearest decides.
+            return min(range(len(self.sets)), key=lambda i: abs(self.sets[i][1] - x))
+        if not sample:
+            return degrees.index(max(degrees))
+        threshold = uniform() * total
+        cumulative = 0.0
+        for index, degree in enumerate(degrees):
+            cumulative += degree
+            if threshold < cumulative:
+                return index
+        return len(degrees) - 1  # rounding at the top end
+
+
+class NearestWall(JudgementNode):
+    """Judge which wall is nearest: four branches, N, E, S, W."""
+
+    type_name = 'nearest_wall'
+
+    @classmethod
+    def branch_count(cls, judgement_sets):
+        """Return four branches, one per wall."""
+        return len(WALL_NAMES)
+
+    def choose(self, observation, uniform, sample):
+        """Follow the branch of the nearest wall."""
+        return observation.nearest_wall
+
+
+TYPES = (BallAngle, NearestWall)

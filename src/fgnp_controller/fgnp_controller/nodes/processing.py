@@ -1,0 +1,185 @@
+"""
+Built-in processing node types.
+
+Six from the paper (the four wall-avoidance action generators, the speed rule and the
+pre-trained Fuzzy-RL pursuit system) and three simple steering actions for the ablation
+"GNP without the Fuzzy-RL node".
+"""
+
+import math
+
+from fgnp_sim.observation import EAST, NORTH, SOUTH, WALL_DIRECTIONS, WEST, wrap_angle
+
+from . import CommandChange, NO_CHANGE, ProcessingNode
+
+_NUMBER = {'type': 'number', 'minimum': -1000, 'maximum': 1000}
+
+
+class AvoidWall(ProcessingNode):
+    """
+    Steer away from one wall when the robot is near it and heading towards it.
+
+    Within `range` (m) of the wall and facing it (less than 90 degrees off the direction to
+    it), the steering turns the heading towards the direction straight away from the wall,
+    at most `max_steering` (rad) at a time; otherwise the steering is left as it is.
+    """
+
+    wall = None
+    params_schema = {
+        'type': 'object', 'additionalProperties': False,
+        'properties': {'range': _NUMBER, 'max_steering': _NUMBER},
+    }
+
+    def __init__(self, params, context):
+        """Read the node's range (m) and steering limit (rad)."""
+        super().__init__(params, context)
+        self.range = float(params.get('range', 0.25))
+        self.max_steering = float(params.get('max_steering', math.pi / 2))
+        self.toward = WALL_DIRECTIONS[self.wall]
+        self.away = wrap_angle(self.toward + math.pi)
+
+    def act(self, observation):
+        """Turn away when near and facing the wall; else no change."""
+        heading = observation.heading
+        if observation.wall_distances[self.wall] >= self.range or \
+                abs(wrap_angle(heading - self.toward)) >= math.pi / 2:
+            return NO_CHANGE
+        turn = wrap_angle(self.away - heading)
+        limit = self.max_steering
+        return CommandChange(steering=min(max(turn, -limit), limit))
+
+
+class AvoidNorth(AvoidWall):
+    """Steer away from the north wall (+y)."""
+
+    type_name = 'avoid_north'
+    wall = NORTH
+
+
+class AvoidEast(AvoidWall):
+    """Steer away from the east wall (+x)."""
+
+    type_name = 'avoid_east'
+    wall = EAST
+
+
+class AvoidSouth(AvoidWall):
+    """Steer away from the south wall (-y)."""
+
+    type_name = 'avoid_south'
+    wall = SOUTH
+
+
+class AvoidWest(AvoidWall):
+    """Steer away from the west wall (-x)."""
+
+    type_name = 'avoid_west'
+    wall = WEST
+
+
+class Speed(ProcessingNode):
+    """
+    Set the speed level from `distance_to_ball` (the paper's speed rule).
+
+    Below the k-th threshold (m) the k-th level (m/s) applies, beyond the last the top level:
+    < Db1 -> S1, [Db1, Db2) -> S2, [Db2, Db3) -> S3, >= Db3 -> S4.
+    """
+
+    type_name = 'speed'
+
+    def __init__(self, params, context):
+        """Take the levels and thresholds from the genome."""
+        super().__init__(params, context)
+        self.levels = tuple(context.speed_levels)
+        self.thresholds = tuple(context.speed_thresholds)
+        self._changes = tuple(CommandChange(speed=level) for level in self.levels)
+
+    def act(self, observation):
+        """Choose the level for the distance to the ball."""
+        distance = observation.distance_to_ball
+        for index, threshold in enumerate(self.thresholds):
+            if distance < threshold:
+                return self._changes[index]
+        return self._changes[len(self.thresholds)]
+
+
+class FuzzyRL(ProcessingNode):
+    """
+    The pre-trained Fuzzy-RL ball-pursuit system: angle_to_ball in, steering angle out.
+
+    Greedy and frozen during evolution; epsilon-greedy and learning online (reward
+    cos(angle_to_ball)) when the individual learns. Every instance in an individual shares
+    the individual's one model.
+    """
+
+    type_name = 'fuzzy_rl'
+    learns = True
+
+    def __init__(self, params, context):
+        """Bind the shared model."""
+        super().__init__(params, context)
+        self.model = context.fuzzy_rl
+        self.rng = None
+        self.pending = None
+
+    def reset(self, rng):
+        """Keep the episode's generator for exploration."""
+        self.rng = rng
+        self.pending = None
+
+    def act(self, observation):
+        """Steer by the model: greedily, or epsilon-greedily when learning."""
+        context = self.context
+        if context.learn:
+            steering, self.pending = self.model.explore(
+                observation.angle_to_ball, self.rng, context.epsilon)
+            return CommandChange(steering=steering)
+        return CommandChange(steering=self.model.greedy(observation.angle_to_ball))
+
+    def learn(self, observation):
+        """Update the model from the step that followed the last action."""
+        if self.pending is not None:
+            self.model.update(self.pending, observation.angle_to_ball)
+            self.pending = None
+
+
+class Steer(ProcessingNode):
+    """A simple steering action: set the steering angle to `angle` (rad)."""
+
+    params_schema = {
+        'type': 'object', 'additionalProperties': False, 'properties': {'angle': _NUMBER},
+    }
+    default_angle = 0.0
+
+    def __init__(self, params, context):
+        """Read the angle, or take the type's default."""
+        super().__init__(params, context)
+        self._change = CommandChange(steering=float(params.get('angle', self.default_angle)))
+
+    def act(self, observation):
+        """Set the steering angle."""
+        return self._change
+
+
+class TurnLeft(Steer):
+    """Steer 45 degrees to the left."""
+
+    type_name = 'turn_left'
+    default_angle = math.pi / 4
+
+
+class TurnRight(Steer):
+    """Steer 45 degrees to the right."""
+
+    type_name = 'turn_right'
+    default_angle = -math.pi / 4
+
+
+class GoStraight(Steer):
+    """Steer straight ahead."""
+
+    type_name = 'go_straight'
+
+
+PAPER_TYPES = (AvoidNorth, AvoidEast, AvoidSouth, AvoidWest, Speed, FuzzyRL)
+TYPES = PAPER_TYPES + (TurnLeft, TurnRight, GoStraight)

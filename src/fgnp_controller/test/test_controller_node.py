@@ -1,0 +1,138 @@
+"""The controller node over real DDS, driving the lockstep simulator."""
+
+import json
+import math
+import os
+import time
+
+from fgnp_controller import genome as genomes
+from fgnp_controller.controller_node import ControllerNode
+from fgnp_msgs.msg import ActiveNode, WorldState
+from fgnp_msgs.srv import LoadGenome, ResetEpisode
+from fgnp_sim.sim_node import SimNode, world_state_qos
+from geometry_msgs.msg import Twist
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+EXAMPLE = os.path.join(os.path.dirname(__file__), '..', 'examples',
+                       'example_pursuit_avoid.json')
+TIMEOUT = 30.0  # s; a failing condition gives up after this (never a measured time)
+
+
+@pytest.fixture(scope='module')
+def ros():
+    rclpy.init()
+    yield
+    rclpy.try_shutdown()
+
+
+class Rig:
+    """A lockstep sim, a controller and an observer node in one namespace."""
+
+    def __init__(self, namespace, controller_parameters):
+        self.executor = SingleThreadedExecutor()
+        self.sim = SimNode(namespace=namespace,
+                           parameter_overrides=[Parameter('mode', value='lockstep')])
+        self.controller = ControllerNode(namespace=namespace, parameter_overrides=[
+            Parameter(k, value=v) for k, v in controller_parameters.items()])
+        self.node = rclpy.create_node('observer', namespace=namespace)
+        for node in (self.sim, self.controller, self.node):
+            self.executor.add_node(node)
+        self.states, self.commands, self.active = [], [], []
+        self.node.create_subscription(WorldState, 'world_state', self.states.append,
+                                      world_state_qos())
+        self.node.create_subscription(Twist, 'cmd_vel', self.commands.append, 1000)
+        self.node.create_subscription(ActiveNode, 'controller/active_node', self.active.append,
+                                      1000)
+        self.reset_client = self.node.create_client(ResetEpisode, 'sim/reset')
+        self.load_client = self.node.create_client(LoadGenome, 'controller/load_genome')
+
+    def wait(self, condition, what):
+        deadline = time.monotonic() + TIMEOUT
+        while not condition():
+            assert time.monotonic() < deadline, f'timed out waiting for {what}'
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def call(self, client, request):
+        self.wait(client.service_is_ready, client.srv_name)
+        future = client.call_async(request)
+        self.wait(future.done, client.srv_name)
+        return future.result()
+
+    def episode(self, episode, seed, steps):
+        self.wait(lambda: self.node.count_subscribers('cmd_vel') >= 2, 'the subscribers')
+        start = len(self.commands)
+        reply = self.call(self.reset_client, ResetEpisode.Request(
+            episode=episode, seed=seed, max_steps=steps))
+        assert reply.success
+        self.wait(lambda: any(s.episode == episode and s.done for s in self.states),
+                  'the end of the episode')
+        self.wait(lambda: len(self.commands) >= start + steps, 'the commands')
+        for _ in range(20):
+            self.executor.spin_once(timeout_sec=0.01)
+        return [s for s in self.states if s.episode == episode], self.commands[start:]
+
+    def close(self):
+        for node in (self.sim, self.controller, self.node):
+            self.executor.remove_node(node)
+            node.destroy_node()
+        self.executor.shutdown()
+
+
+@pytest.fixture
+def rig(ros):
+    rig = Rig('/t_ctl', {'genome': EXAMPLE, 'learn': False})
+    yield rig
+    rig.close()
+
+
+def distance(state):
+    return math.hypot(state.ball.x - state.robot.x, state.ball.y - state.robot.y)
+
+
+def test_one_command_per_state_for_200_steps_and_the_robot_closes_in(rig):
+    states, commands = rig.episode(1, seed=3, steps=200)
+    assert [s.step for s in states] == list(range(201))
+    assert len(commands) == 200  # one for each state that is not done
+    assert states[-1].done
+    last_half = [distance(s) for s in states[100:]]
+    assert sum(last_half) / len(last_half) < 0.5 * distance(states[0])
+    types = {a.node_type for a in rig.active if a.episode == 1}
+    assert types <= {'speed', 'fuzzy_rl', 'avoid_north', 'avoid_east', 'avoid_south',
+                     'avoid_west'}
+    assert 'fuzzy_rl' in types
+
+
+def test_load_genome_swaps_between_episodes_and_refuses_bad_ones(rig):
+    bad = rig.call(rig.load_client, LoadGenome.Request(genome_json='{"nodes": []}'))
+    assert not bad.success and '$' in bad.message
+    nan = rig.call(rig.load_client, LoadGenome.Request(genome_json='{"x": NaN}'))
+    assert not nan.success and 'NaN' in nan.message
+    states, commands = rig.episode(2, seed=4, steps=20)
+    assert len(commands) == 20  # the old genome still drives
+
+    document = genomes.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 5},
+                         {'id': 5, 'type': 'turn_left', 'time': 2, 'next': 5}]
+    good = rig.call(rig.load_client, LoadGenome.Request(
+        genome_json=json.dumps(document), seed=9, learn=False, epsilon=0.0))
+    assert good.success, good.message
+    states, commands = rig.episode(3, seed=4, steps=20)
+    assert [c.angular.z for c in commands] == [pytest.approx(math.pi / 4 * 10.0)] * 20
+    assert {a.node_id for a in rig.active if a.episode == 3} == {5}
+
+
+def test_the_same_seeds_give_the_same_episode_as_in_process(rig):
+    from fgnp_controller.episode import run_episode
+    from fgnp_controller.interpreter import Program
+    from fgnp_sim.world import World
+    document = genomes.load(EXAMPLE)
+    reply = rig.call(rig.load_client, LoadGenome.Request(
+        genome_json=json.dumps(document), seed=77, learn=False, epsilon=0.0))
+    assert reply.success
+    states, _ = rig.episode(4, seed=21, steps=100)
+    local = run_episode(World(), Program(document), 21, 77, 100)
+    assert [(s.robot.x, s.robot.y, s.ball.x) for s in states] == \
+        [(s.robot_x, s.robot_y, s.ball_x) for s in local]

@@ -1,0 +1,172 @@
+"""Interpreter semantics: execution times, zero-time judgements, fuzzy branches, the guard."""
+
+import math
+
+from fgnp_controller import genome as genomes
+from fgnp_controller.interpreter import Program
+from fgnp_sim.observation import EAST, Observation
+import numpy as np
+import pytest
+
+
+def observation(angle_to_ball=0.0, distance=0.5, wall=EAST, wall_distance=0.5, heading=0.0):
+    return Observation(angle_to_ball, distance, wall, wall_distance, 0.0, heading,
+                       (0.5, 0.5, 0.5, 0.5))
+
+
+def genome(nodes, **settings):
+    document = genomes.empty_genome(**settings)
+    document['nodes'] = nodes
+    return genomes.validate(document)
+
+
+def test_a_processing_node_with_time_5_runs_exactly_5_steps():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'turn_left', 'time': 5, 'next': 2},
+        {'id': 2, 'type': 'turn_right', 'time': 2, 'next': 1},
+    ]))
+    program.reset(0)
+    for _ in range(14):
+        program.step(observation())
+    assert program.trace == [1] * 5 + [2] * 2 + [1] * 5 + [2] * 2
+    assert program.visit_counts() == {0: 1, 1: 2, 2: 2}
+
+
+def test_judgement_chains_take_zero_time():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'nearest_wall', 'branches': [2, 2, 2, 2]},
+        {'id': 2, 'type': 'nearest_wall', 'branches': [3, 3, 3, 3]},
+        {'id': 3, 'type': 'nearest_wall', 'branches': [4, 4, 4, 4]},
+        {'id': 4, 'type': 'go_straight', 'time': 1, 'next': 1},
+    ]))
+    program.reset(0)
+    for _ in range(4):
+        program.step(observation())
+    assert program.trace == [4, 4, 4, 4]  # every step acts; the judgements cost no step
+    assert program.visit_counts() == {0: 1, 1: 4, 2: 4, 3: 4, 4: 4}
+
+
+def test_nearest_wall_follows_the_wall_branch():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'nearest_wall', 'branches': [2, 3, 4, 5]},
+        {'id': 2, 'type': 'go_straight', 'time': 1, 'next': 1},
+        {'id': 3, 'type': 'turn_left', 'time': 1, 'next': 1},
+        {'id': 4, 'type': 'turn_right', 'time': 1, 'next': 1},
+        {'id': 5, 'type': 'go_straight', 'time': 1, 'next': 1},
+    ]))
+    program.reset(0)
+    for wall in (0, 1, 2, 3, 1):
+        program.step(observation(wall=wall))
+    assert program.trace == [2, 3, 4, 5, 3]
+
+
+BALL_ANGLE = [
+    {'id': 0, 'type': 'start', 'next': 1},
+    {'id': 1, 'type': 'ball_angle', 'branches': [2, 3, 4, 5, 6]},
+] + [{'id': k, 'type': 'go_straight', 'time': 1, 'next': 1} for k in range(2, 7)]
+
+
+@pytest.mark.parametrize('angle_deg', [10.0, -30.0, 60.0, -70.0])
+def test_fuzzy_branch_frequencies_match_the_memberships(angle_deg):
+    program = Program(genome(BALL_ANGLE))
+    program.reset(123)
+    draws = 20000
+    angle = math.radians(angle_deg)
+    for _ in range(draws):
+        program.step(observation(angle_to_ball=angle))
+    counts = np.array([program.trace.count(k) for k in range(2, 7)])
+    sets = program.context.judgement_sets['ball_angle']
+    from fgnp_controller.fuzzy import memberships
+    degrees = np.array(memberships(sets, angle))
+    expected = degrees / degrees.sum()
+    assert np.all(counts[expected == 0] == 0)
+    # Each count within 5 standard deviations of its binomial mean.
+    sigma = np.sqrt(draws * expected * (1 - expected))
+    assert np.all(np.abs(counts - draws * expected) <= 5 * sigma + 1e-9)
+    assert expected.max() < 1  # two sets fire, so both branches are really drawn
+    assert np.count_nonzero(counts) == 2
+
+
+def test_max_mode_takes_the_largest_membership():
+    program = Program(genome(BALL_ANGLE), branch_mode='max')
+    program.reset(0)
+    for angle in (10.0, -30.0, 30.0, -80.0, 100.0):
+        program.step(observation(angle_to_ball=math.radians(angle)))
+    # Sets: far_right, right, ahead, left, far_left -> branches 2..6.
+    assert program.trace == [4, 3, 5, 2, 6]
+
+
+def test_branch_draws_are_seeded():
+    def run(seed):
+        program = Program(genome(BALL_ANGLE))
+        program.reset(seed)
+        for _ in range(200):
+            program.step(observation(angle_to_ball=0.4))
+        return program.trace
+    assert run(5) == run(5)
+    assert run(5) != run(6)
+
+
+def test_the_guard_ends_a_judgement_only_cycle_with_the_previous_command():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'turn_left', 'time': 1, 'next': 2},
+        {'id': 2, 'type': 'nearest_wall', 'branches': [3, 3, 3, 3]},
+        {'id': 3, 'type': 'nearest_wall', 'branches': [2, 2, 2, 2]},
+    ]))
+    program.reset(0)
+    first = program.step(observation())
+    assert program.guard_events == 0
+    again = [program.step(observation()) for _ in range(3)]
+    assert again == [first] * 3
+    assert program.guard_events == 3
+    assert program.trace[0] == 1 and set(program.trace[1:]) <= {2, 3}
+
+
+def test_command_is_speed_level_and_steering_times_gain_clamped():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'speed', 'time': 1, 'next': 2},
+        {'id': 2, 'type': 'turn_left', 'time': 1, 'next': 3},
+        {'id': 3, 'type': 'turn_right', 'time': 1, 'params': {'angle': -10.0}, 'next': 1},
+    ], steering_gain=4.0), max_angular_speed=20.0)
+    program.reset(0)
+    assert program.step(observation(distance=0.05)) == (0.5, 0.0)  # S1 under Db1
+    assert program.step(observation(distance=0.05)) == (0.5, pytest.approx(math.pi))
+    assert program.step(observation()) == (0.5, -20.0)  # -40 rad/s clamped to the limit
+    assert program.step(observation(distance=0.15))[0] == 1.0
+    program.step(observation())
+    program.step(observation())
+    assert program.step(observation(distance=0.3))[0] == 1.5
+    program.step(observation())
+    program.step(observation())
+    assert program.step(observation(distance=0.5))[0] == 2.0  # >= Db3 gives S4
+
+
+def test_initial_command_is_s1_straight():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'nearest_wall', 'branches': [2, 2, 2, 2]},
+        {'id': 2, 'type': 'nearest_wall', 'branches': [1, 1, 1, 1]},
+    ]))
+    program.reset(0)
+    assert program.step(observation()) == (0.5, 0.0)
+
+
+def test_avoid_wall_turns_away_only_when_near_and_facing():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'avoid_east', 'time': 1, 'next': 1},
+    ], steering_gain=1.0))
+    program.reset(0)
+    near = (0.5, 0.1, 0.5, 0.5)
+    facing = Observation(0.0, 0.5, EAST, 0.1, 0.2, 0.2, near)
+    assert program.step(facing)[1] == pytest.approx(math.pi / 2)  # turn, limited to 90 deg
+    away = Observation(0.0, 0.5, EAST, 0.1, 2.0, 2.0, near)
+    assert program.step(away)[1] == pytest.approx(math.pi / 2)  # unchanged: no new steering
+    program.reset(0)
+    far = Observation(0.0, 0.5, EAST, 0.4, 0.0, 0.0, (0.5, 0.4, 0.5, 0.5))
+    assert program.step(far)[1] == 0.0

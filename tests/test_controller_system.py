@@ -1,0 +1,98 @@
+"""`ros2 run fgnp_controller run` and `train_pursuit` as a user runs them."""
+
+import json
+import os
+import signal
+import subprocess
+
+from conftest import wait_for
+from fgnp_msgs.msg import WorldState
+from fgnp_msgs.srv import ResetEpisode
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+
+def example_genome():
+    from ament_index_python.packages import get_package_share_directory
+    return os.path.join(get_package_share_directory('fgnp_controller'), 'examples',
+                        'example_pursuit_avoid.json')
+
+
+@pytest.mark.parametrize('content, words', [
+    (None, 'cannot read'),
+    ('{"format": "fgnp-genome", "version": 1, "nodes": [', 'not valid JSON'),
+    ('{"format": "fgnp-genome", "version": 1, "nodes": NaN}', 'NaN'),
+    ('[]', 'object'),
+])
+def test_a_bad_genome_file_exits_2_with_one_line(tmp_path, content, words):
+    path = tmp_path / 'bad.json'
+    if content is not None:
+        path.write_text(content)
+    result = subprocess.run(['ros2', 'run', 'fgnp_controller', 'run', '--genome', str(path),
+                             '--ros-args', '-r', '__ns:=/sys_bad_genome'],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], result.stderr
+    assert 'Traceback' not in result.stderr
+
+
+def test_controller_and_sim_processes_run_an_episode(processes):
+    ns = '/sys_pair'
+    sim = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
+                          f'__ns:={ns}', '-p', 'mode:=lockstep')
+    controller = processes.start('ros2', 'run', 'fgnp_controller', 'run', '--genome',
+                                 example_genome(), '--no-learn', '--seed', '3', '--ros-args',
+                                 '-r', f'__ns:={ns}')
+    rclpy.init()
+    node = rclpy.create_node('system_observer', namespace=ns)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        states = []
+        node.create_subscription(WorldState, 'world_state', states.append,
+                                 QoSProfile(depth=2048, reliability=ReliabilityPolicy.RELIABLE))
+        client = node.create_client(ResetEpisode, 'sim/reset')
+
+        def spin(timeout):
+            executor.spin_once(timeout_sec=timeout)
+        wait_for(client.service_is_ready, 'sim/reset', spin)
+        wait_for(lambda: node.count_subscribers('world_state') >= 2, 'the controller', spin)
+        future = client.call_async(ResetEpisode.Request(episode=1, seed=5, max_steps=120))
+        wait_for(future.done, 'the reset', spin)
+        wait_for(lambda: any(s.done for s in states), 'the end of the episode', spin)
+        assert [s.step for s in states if s.episode == 1] == list(range(121))
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        executor.shutdown()
+        rclpy.try_shutdown()
+    for child in (controller, sim):
+        code, _, err = processes.stop(child, signal.SIGINT)
+        assert code == 0, err
+        assert 'Traceback' not in err
+
+
+def test_train_pursuit_writes_a_model_that_a_genome_can_embed(tmp_path):
+    out = tmp_path / 'model.json'
+    result = subprocess.run(['ros2', 'run', 'fgnp_controller', 'train_pursuit', '-o', str(out),
+                             '--episodes', '3', '--steps', '30', '--seed', '7'],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    model = json.loads(out.read_text())
+    assert model['format'] == 'fgnp-fuzzy-rl'
+    assert model['training']['seed'] == 7 and model['training']['episodes'] == 3
+    from fgnp_controller import genome as genomes
+    document = genomes.load(example_genome())
+    document['fuzzy_rl']['model'] = model
+    genomes.validate(document)
+
+
+def test_train_pursuit_refuses_bad_arguments(tmp_path):
+    result = subprocess.run(['ros2', 'run', 'fgnp_controller', 'train_pursuit', '-o',
+                             str(tmp_path / 'm.json'), '--episodes', '0'],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 2
+    assert 'episodes' in result.stderr and 'Traceback' not in result.stderr
