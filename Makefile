@@ -6,7 +6,7 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build test lint lock clean
+.PHONY: all setup build evolve test lint lock clean
 
 all: build
 
@@ -16,6 +16,11 @@ setup:
 build: setup
 	@$(ENV) && $(COLCON_BUILD) 2>&1 | grep -v "doesn't contain any 'local_setup" ; \
 		exit $${PIPESTATUS[0]}
+
+# The main job: an evolution with the paper's settings (config/evolve.yaml of fgnp_evolver).
+# Extra options: make evolve ARGS="--generations 10 --out runs/mine"
+evolve: build
+	@$(ENV) && ros2 run fgnp_evolver evolve $(ARGS)
 
 test: build
 	@bash scripts/test.sh

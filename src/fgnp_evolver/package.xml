@@ -8,11 +8,18 @@
   <maintainer email="fgnp@example.org">FGNP developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>fgnp_msgs</exec_depend>
   <exec_depend>fgnp_sim</exec_depend>
   <exec_depend>fgnp_controller</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>python3-jsonschema</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- The cluster backend's dask[distributed] is optional and comes from PyPI
+       (requirements.txt). -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -103,7 +103,9 @@ class ControllerNode(Node):
             self.get_logger().warning(f'genome refused, keeping the old one: {problem}')
             return response
         self.program = program
-        self.pending_seed = request.seed  # the next episode draws from exactly this seed
+        # The next episode that starts (step 0) draws from exactly this seed; states of an
+        # episode that was running before the load are not answered any more.
+        self.pending_seed = request.seed
         self.episode = None
         response.success = True
         response.message = f'loaded a genome of {len(program.ids)} nodes'
@@ -116,6 +118,8 @@ class ControllerNode(Node):
         if msg.step == 0 or msg.episode != self.episode:
             if msg.episode == self.episode and self.last_step == 0:
                 return  # step 0 of this episode was answered already
+            if msg.step != 0 and self.pending_seed is not None:
+                return  # an episode from before ~/load_genome: abandoned
             self._start_episode(msg.episode)
         elif msg.step <= self.last_step:
             return  # answered already, or a stale state

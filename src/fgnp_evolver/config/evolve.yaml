@@ -1,0 +1,55 @@
+# Evolution with the paper's settings (Algorithm 2). `ros2 run fgnp_evolver evolve` reads this
+# file unless --config names another; command-line options override single values.
+seed: 0                      # the run seed: every random draw of the run derives from it
+generations: 50              # at least 50 in the paper
+population: 200              # 3 elites + 77 mutants + 120 crossover children
+episodes: 1                  # episodes per individual per generation (common to all)
+steps: 1000                  # control steps per episode (1/60 s each)
+
+selection:
+  tournament_size: 5
+mutation_probability: 0.1    # per connection gene
+crossover_probability: 0.5   # per node
+
+hill_climbing:
+  top: 3                     # elites it improves
+  every: 10                  # generations between two rounds
+  stagnation: 5              # also after this many generations without a better best
+  budget: 24                 # evaluations per elite per round
+
+genome:                      # random initial individuals: instances per node type
+  instances:
+    ball_angle: 4
+    nearest_wall: 4
+    avoid_north: 2
+    avoid_east: 2
+    avoid_south: 2
+    avoid_west: 2
+    speed: 4
+    fuzzy_rl: 4
+  time_range: [1, 5]         # execution times of processing nodes, control steps
+  fuzzy_rl_model: pursuit_default
+  steering_gain: 10.0        # 1/s
+
+fitness:                     # Algorithm 1, in the paper's units
+  speed_levels: [0.5, 1.0, 1.5, 2.0]        # S1..S4, m/s
+  ball_distances_cm: [10, 20, 50]           # Db1..Db3, cm
+  wall_distances_cm: [20, 15]               # Dw1, Dw2, cm
+  adjustments: [20, 6, 50, 15, 500, 10]     # Fa1..Fa6
+  pursuit_every_step: false  # true: the pursuit reward counts at every step
+
+test:                        # after the run: the top elites on held-out episodes
+  elites: 5
+  episodes: 10
+  learn: true                # the controller's test mode: epsilon-greedy, online learning
+  epsilon: 0.05
+
+backend: local               # local | ros | cluster
+workers: 0                   # local processes; 0: one per core
+ros:
+  workers: 2                 # worker pairs to spawn with --spawn-workers, or to look for
+  episode_timeout: 60.0      # s without the episode's last state: re-run it
+  max_reruns: 5              # per episode, before the run fails
+cluster:
+  address: ''                # Dask scheduler, e.g. tcp://10.0.0.5:8786; empty: local cluster
+  workers: 2                 # workers of the local cluster

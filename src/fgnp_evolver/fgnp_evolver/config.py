@@ -1,0 +1,148 @@
+"""
+The evolution config: one YAML file, validated, with command-line overrides applied.
+
+YAML is read with `yaml.safe_load` only; the document is checked against a JSON Schema so a
+wrong type or range gets a message that names the key.
+"""
+
+import copy
+import hashlib
+import json
+import os
+
+import jsonschema
+import yaml
+
+_INT = {'type': 'integer'}
+_NUM = {'type': 'number'}
+
+
+def _numbers(count, minimum=None):
+    item = dict(_NUM, **({'minimum': minimum} if minimum is not None else {}))
+    return {'type': 'array', 'items': item, 'minItems': count, 'maxItems': count}
+
+
+SCHEMA = {
+    'type': 'object',
+    'additionalProperties': False,
+    'required': ['seed', 'generations', 'population', 'episodes', 'steps'],
+    'properties': {
+        'seed': dict(_INT, minimum=0, maximum=2 ** 63 - 1),
+        'generations': dict(_INT, minimum=1, maximum=100000),
+        'population': dict(_INT, minimum=2, maximum=100000),
+        'episodes': dict(_INT, minimum=1, maximum=1000),
+        'steps': dict(_INT, minimum=1, maximum=1000000),
+        'selection': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'tournament_size': dict(_INT, minimum=1, maximum=1000)}},
+        'mutation_probability': dict(_NUM, minimum=0, maximum=1),
+        'crossover_probability': dict(_NUM, minimum=0, maximum=1),
+        'hill_climbing': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'top': dict(_INT, minimum=0, maximum=1000),
+            'every': dict(_INT, minimum=0, maximum=100000),
+            'stagnation': dict(_INT, minimum=0, maximum=100000),
+            'budget': dict(_INT, minimum=0, maximum=100000)}},
+        'genome': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'instances': {'type': 'object', 'minProperties': 1,
+                          'additionalProperties': dict(_INT, minimum=0, maximum=1000)},
+            'time_range': {'type': 'array', 'items': dict(_INT, minimum=1, maximum=100000),
+                           'minItems': 2, 'maxItems': 2},
+            'fuzzy_rl_model': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,100}$'},
+            'steering_gain': dict(_NUM, exclusiveMinimum=0, maximum=1000)}},
+        'fitness': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'speed_levels': _numbers(4),
+            'ball_distances_cm': _numbers(3, 0),
+            'wall_distances_cm': _numbers(2, 0),
+            'adjustments': _numbers(6),
+            'pursuit_every_step': {'type': 'boolean'}}},
+        'test': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'elites': dict(_INT, minimum=0, maximum=1000),
+            'episodes': dict(_INT, minimum=0, maximum=100000),
+            'learn': {'type': 'boolean'},
+            'epsilon': dict(_NUM, minimum=0, maximum=1)}},
+        'backend': {'enum': ['local', 'ros', 'cluster']},
+        'workers': dict(_INT, minimum=0, maximum=1024),
+        'ros': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'workers': dict(_INT, minimum=1, maximum=256),
+            'episode_timeout': dict(_NUM, exclusiveMinimum=0, maximum=86400),
+            'max_reruns': dict(_INT, minimum=0, maximum=1000)}},
+        'cluster': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'address': {'type': 'string', 'maxLength': 1000},
+            'workers': dict(_INT, minimum=1, maximum=1024)}},
+    },
+}
+
+
+class ConfigError(ValueError):
+    """A config that cannot be used; the message names the key."""
+
+
+def default_config_path():
+    """Return the shipped config/evolve.yaml (installed share, else the source tree)."""
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        path = os.path.join(get_package_share_directory('fgnp_evolver'), 'config',
+                            'evolve.yaml')
+        if os.path.isfile(path):
+            return path
+    except (ImportError, LookupError, ValueError):
+        pass
+    return os.path.join(os.path.dirname(os.path.dirname(__file__)), 'config', 'evolve.yaml')
+
+
+def load_config(path=None):
+    """Read a config file (default: the shipped one); raise ConfigError."""
+    path = path or default_config_path()
+    try:
+        with open(path) as stream:
+            if os.fstat(stream.fileno()).st_size > 1024 * 1024:
+                raise ConfigError(f'{path}: larger than 1 MiB')
+            document = yaml.safe_load(stream)
+    except OSError as error:
+        raise ConfigError(f'cannot read {path}: {error.strerror}') from None
+    except yaml.YAMLError as error:
+        raise ConfigError(f'{path}: not valid YAML: {error}') from None
+    if not isinstance(document, dict):
+        raise ConfigError(f'{path}: a config is a mapping of keys to values')
+    merged = merge(base_defaults(), document) if path != default_config_path() else document
+    return validate(merged, path)
+
+
+def base_defaults():
+    """Return the shipped config's values (what a partial config file falls back to)."""
+    with open(default_config_path()) as stream:
+        return yaml.safe_load(stream)
+
+
+def merge(base, override):
+    """Return base updated by override, recursively for mappings."""
+    result = copy.deepcopy(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(result.get(key), dict):
+            result[key] = merge(result[key], value)
+        else:
+            result[key] = copy.deepcopy(value)
+    return result
+
+
+def validate(config, source='config'):
+    """Check a config mapping against the schema and its cross-field rules."""
+    error = jsonschema.exceptions.best_match(
+        jsonschema.Draft202012Validator(SCHEMA).iter_errors(config))
+    if error is not None:
+        where = '.'.join(str(p) for p in error.absolute_path) or '(top level)'
+        raise ConfigError(f'{source}: {where}: {error.message}')
+    low, high = config.get('genome', {}).get('time_range', [1, 1])
+    if low > high:
+        raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')
+    from .fitness import FitnessConfig
+    try:
+        FitnessConfig(**config.get('fitness', {}))
+    except (TypeError, ValueError) as error:
+        raise ConfigError(f'{source}: {error}') from None
+    return config
+
+
+def config_hash(config):
+    """Return a short sha256 of the config's canonical JSON (for provenance)."""
+    text = json.dumps(config, sort_keys=True, separators=(',', ':'))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]

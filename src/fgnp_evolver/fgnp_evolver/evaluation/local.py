@@ -1,0 +1,39 @@
+"""The `local` backend: a process pool over the machine's cores, no DDS."""
+
+import multiprocessing
+import os
+
+from . import evaluate_genome, Evaluator
+
+
+def _evaluate_task(task):
+    genome, episodes, settings = task
+    return evaluate_genome(genome, episodes, settings)
+
+
+class LocalEvaluator(Evaluator):
+    """Evaluate genomes in `workers` processes (1: in this process, no pool)."""
+
+    def __init__(self, workers=0):
+        """Start the pool; `workers` 0 means one per core."""
+        self.workers = workers or os.cpu_count() or 1
+        self.pool = None
+        if self.workers > 1:
+            # forkserver: safe even when the parent has started DDS threads.
+            context = multiprocessing.get_context('forkserver')
+            self.pool = context.Pool(self.workers)
+
+    def evaluate(self, genomes, episodes, settings):
+        """Play every genome on the episodes; results in the genomes' order."""
+        tasks = [(genome, episodes, settings) for genome in genomes]
+        if self.pool is None:
+            return [_evaluate_task(task) for task in tasks]
+        chunk = max(1, len(tasks) // (4 * self.workers))
+        return self.pool.map(_evaluate_task, tasks, chunksize=chunk)
+
+    def close(self):
+        """Stop the worker processes."""
+        if self.pool is not None:
+            self.pool.terminate()
+            self.pool.join()
+            self.pool = None

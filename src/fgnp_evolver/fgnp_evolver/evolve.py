@@ -1,0 +1,145 @@
+"""
+`ros2 run fgnp_evolver evolve`: evolve GNP controllers (Algorithm 2), then test the elites.
+
+Reads `config/evolve.yaml` (the paper's settings) or `--config FILE`; single values can be
+overridden on the command line. Writes a run directory (see fgnp_evolver.outputs), prints a
+progress bar (plain lines when not on a terminal), publishes `/evolver/stats` and
+`/evolver/best_genome`, and at the end tests the top elites on held-out episodes.
+"""
+
+import argparse
+import datetime
+import os
+import signal
+import sys
+
+from fgnp_controller.genome import GenomeError
+
+from .config import ConfigError, load_config, merge, validate
+from .outputs import (best_genome, load_checkpoint, prepare, ProgressReporter,
+                      RunDirectoryError, RunDirectoryReporter, write_test_report)
+from .run import evolve, held_out_test
+
+OVERRIDES = ('generations', 'population', 'episodes', 'steps', 'seed', 'backend', 'workers')
+
+
+def parser():
+    """Return the argument parser of `evolve`."""
+    p = argparse.ArgumentParser(prog='ros2 run fgnp_evolver evolve',
+                                description='Evolve GNP controllers with Fuzzy-RL nodes.')
+    p.add_argument('--config', help='YAML config (default: the shipped config/evolve.yaml)')
+    p.add_argument('--generations', type=int, help='number of generations')
+    p.add_argument('--population', type=int, help='individuals per generation')
+    p.add_argument('--episodes', type=int, help='episodes per individual per generation')
+    p.add_argument('--steps', type=int, help='control steps per episode')
+    p.add_argument('--seed', type=int, help='run seed')
+    p.add_argument('--out', help='run directory (default: runs/<timestamp>)')
+    p.add_argument('--resume', metavar='DIR', help='continue the run in DIR')
+    p.add_argument('--backend', choices=('local', 'ros', 'cluster'), help='evaluation backend')
+    p.add_argument('--workers', type=int, help='local processes (0: one per core)')
+    p.add_argument('--spawn-workers', type=int, metavar='N',
+                   help='ros backend: start N simulator/controller pairs and stop them at exit')
+    p.add_argument('--cluster-address', help='cluster backend: Dask scheduler address')
+    p.add_argument('--force', action='store_true', help='overwrite an existing run directory')
+    p.add_argument('--no-ros', action='store_true',
+                   help='do not start the evolver node (no stats topics)')
+    return p
+
+
+def resolve(args):
+    """Return (config, state or None, run directory) from the arguments."""
+    overrides = {k: getattr(args, k) for k in OVERRIDES if getattr(args, k) is not None}
+    if args.spawn_workers is not None:
+        overrides['backend'] = overrides.get('backend', 'ros')
+        overrides['ros'] = {'workers': args.spawn_workers}
+    if args.cluster_address is not None:
+        overrides['cluster'] = {'address': args.cluster_address}
+    if args.resume:
+        config, state = load_checkpoint(args.resume)
+        # A resumed run keeps its config; it may only run longer, or elsewhere.
+        allowed = {k: v for k, v in overrides.items()
+                   if k in ('generations', 'backend', 'workers', 'ros', 'cluster')}
+        return validate(merge(config, allowed), 'the resumed config'), state, args.resume
+    config = validate(merge(load_config(args.config), overrides), 'the config')
+    out = args.out or os.path.join(
+        'runs', datetime.datetime.now().strftime('%Y%m%d-%H%M%S'))
+    prepare(out, args.force)
+    return config, None, out
+
+
+def make_evaluator(config, args, node):
+    """Return the evaluator of the config's backend."""
+    backend = config.get('backend', 'local')
+    if backend == 'local':
+        from .evaluation.local import LocalEvaluator
+        return LocalEvaluator(config.get('workers', 0))
+    if backend == 'cluster':
+        from .evaluation.cluster import ClusterEvaluator
+        cluster = config.get('cluster', {})
+        return ClusterEvaluator(cluster.get('address', ''), cluster.get('workers', 2))
+    if node is None:
+        raise ConfigError('the ros backend needs ROS: drop --no-ros')
+    from .evolver_node import RosEvaluator
+    ros = config.get('ros', {})
+    return RosEvaluator(node, ros.get('workers', 2), spawn=args.spawn_workers is not None,
+                        episode_timeout=ros.get('episode_timeout', 60.0),
+                        max_reruns=ros.get('max_reruns', 5))
+
+
+def _terminate(signum, frame):
+    raise KeyboardInterrupt
+
+
+def main(argv=None):
+    """Run the evolution; exit status 0, 2 for bad input, 130 when interrupted."""
+    import rclpy.utilities
+    argv = sys.argv if argv is None else argv
+    args = parser().parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
+    signal.signal(signal.SIGTERM, _terminate)
+    node = evaluator = None
+    out = None
+    try:
+        config, state, out = resolve(args)
+        if not args.no_ros:
+            import rclpy
+            from .evolver_node import EvolverNode, StatsReporter
+            rclpy.init(args=argv)
+            node = EvolverNode()
+        evaluator = make_evaluator(config, args, node)
+        reporters = [RunDirectoryReporter(out), ProgressReporter()]
+        if node is not None:
+            reporters.append(StatsReporter(node))
+        state = evolve(config, evaluator, state, reporters)
+        rows = held_out_test(config, state, evaluator)
+        if rows:
+            table = write_test_report(out, rows)
+            episodes = rows[0]['test_episodes']
+            print(f'\nHeld-out test of the top {len(rows)} elites ({episodes} episodes each):'
+                  f'\n{table}')
+        best = best_genome(config, state)
+        path = os.path.join(out, 'best.json')
+        print(f"\nbest.json: {path} (fitness {best['provenance']['fitness']:.1f}, "
+              f"generation {best['provenance']['generation']})")
+        print('run it:  ros2 run fgnp_sim sim --ros-args -p mode:=lockstep &  '
+              f'ros2 run fgnp_controller run --genome {path}')
+        if getattr(evaluator, 'reruns', 0):
+            print(f're-run episodes (gaps or time-outs): {evaluator.reruns}')
+        return 0
+    except (ConfigError, RunDirectoryError, GenomeError) as error:
+        print(f'error: {error}', file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        if out:
+            print(f'\ninterrupted: resume with --resume {out}', file=sys.stderr)
+        return 130
+    finally:
+        if evaluator is not None:
+            evaluator.close()
+        if node is not None:
+            import rclpy
+            node.destroy_node()
+            rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    sys.exit(main())

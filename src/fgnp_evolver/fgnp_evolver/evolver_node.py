@@ -1,0 +1,335 @@
+"""
+The `evolver` node: run statistics on ROS, and the `ros` backend (episodes over services).
+
+Publishes `~/stats` (fgnp_msgs/GenerationStats) every generation and `~/best_genome`
+(std_msgs/String, transient local: a late subscriber gets the latest) with the best genome.
+
+The ros backend plays each episode on a simulator/controller worker pair in a namespace
+(`/fgnp_w0`, `/fgnp_w1`, ...): `controller/load_genome` (the genome, the episode's controller
+seed, greedy), then `sim/reset` (the episode's world seed, lockstep); the simulator publishes
+`world_state`, the controller answers each state with one `cmd_vel`, and this node collects
+the same `world_state` stream and scores it with the same Algorithm 1 function as every
+backend. A missing step (a gap) or no progress within the time-out re-runs the episode (on
+another pair when there is one) and is counted.
+"""
+
+import hashlib
+import json
+import os
+import re
+import signal
+import subprocess
+import time
+
+from fgnp_msgs.msg import GenerationStats, WorldState
+from fgnp_msgs.srv import LoadGenome, ResetEpisode
+from fgnp_sim.sim_node import world_state_qos
+from fgnp_sim.world import World
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+
+from .evaluation import Evaluator
+from .fitness import mean_score, score_episode
+from .run import Reporter
+
+WORKER_PREFIX = 'fgnp_w'
+_EPISODE_LIMIT = 2 ** 32
+
+
+def genome_sha256(genome):
+    """Return the sha256 of a genome's canonical JSON."""
+    return hashlib.sha256(json.dumps(genome, sort_keys=True).encode()).hexdigest()
+
+
+class EvolverNode(Node):
+    """The node of an evolution run: its statistics and best genome on topics."""
+
+    def __init__(self, **kwargs):
+        """Create the publishers."""
+        super().__init__('evolver', **kwargs)
+        self.stats_pub = self.create_publisher(GenerationStats, '~/stats', 10)
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.best_pub = self.create_publisher(String, '~/best_genome', latched)
+
+
+class StatsReporter(Reporter):
+    """Publish each generation's statistics and the best genome so far."""
+
+    def __init__(self, node):
+        """Publish through an EvolverNode."""
+        self.node = node
+        self.best_hash = None
+
+    def generation(self, config, state, row):
+        """Publish ~/stats, and ~/best_genome when the best changed."""
+        genome = state.best['genome']
+        digest = genome_sha256(genome)
+        self.node.stats_pub.publish(GenerationStats(
+            generation=row['generation'], best_fitness=row['best_fitness'],
+            mean_fitness=row['mean_fitness'], std_fitness=row['std_fitness'],
+            evaluations=row['evaluations'], elapsed=row['elapsed_s'],
+            best_genome_sha256=digest))
+        if digest != self.best_hash:
+            self.best_hash = digest
+            self.node.best_pub.publish(String(data=json.dumps(genome)))
+
+
+def state_row(msg):
+    """Return a WorldState message as a row in STATE_FIELDS order (see fgnp_sim.world)."""
+    return (msg.episode, msg.step, msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
+            msg.robot.x, msg.robot.y, msg.robot.theta, msg.robot_velocity.linear.x,
+            msg.robot_velocity.linear.y, msg.robot_velocity.angular.z, msg.ball.x, msg.ball.y,
+            msg.ball_velocity.x, msg.ball_velocity.y, msg.command.linear.x,
+            msg.command.angular.z, float(msg.wall_contact), float(msg.done))
+
+
+class WorkerPair:
+    """One simulator and controller in a namespace, playing one episode at a time."""
+
+    IDLE, LOADING, RESETTING, RUNNING = range(4)
+
+    def __init__(self, node, namespace):
+        """Create the clients and the world_state subscription of the pair."""
+        self.node = node
+        self.namespace = namespace
+        self.load_client = node.create_client(LoadGenome, f'{namespace}/controller/load_genome')
+        self.reset_client = node.create_client(ResetEpisode, f'{namespace}/sim/reset')
+        self.subscription = node.create_subscription(
+            WorldState, f'{namespace}/world_state', lambda msg: self.receive(msg),
+            world_state_qos())
+        self.phase = self.IDLE
+        self.job = None
+        self.episode_id = None
+        self.rows = []
+        self.problem = None
+        self.finished = False
+        self.last_progress = time.monotonic()
+        self.failures = 0
+
+    def ready(self):
+        """Tell whether both services are available."""
+        return self.load_client.service_is_ready() and self.reset_client.service_is_ready()
+
+    def start(self, job, episode_id, genome_json):
+        """Begin a job: load the genome, then reset (continued in the callbacks)."""
+        self.job, self.episode_id = job, episode_id
+        self.rows, self.problem, self.finished = [], None, False
+        self.phase = self.LOADING
+        self.last_progress = time.monotonic()
+        request = LoadGenome.Request(genome_json=genome_json, seed=job.episode.controller_seed,
+                                     learn=job.learn, epsilon=job.epsilon)
+        self.load_client.call_async(request).add_done_callback(self._loaded)
+
+    def _loaded(self, future):
+        if self.phase != self.LOADING:
+            return
+        reply = future.result()
+        if reply is None or not reply.success:
+            self.problem = f'load_genome failed: {reply.message if reply else "no reply"}'
+            return
+        self.phase = self.RESETTING
+        self.last_progress = time.monotonic()
+        request = ResetEpisode.Request(episode=self.episode_id,
+                                       seed=self.job.episode.world_seed,
+                                       max_steps=self.job.episode.steps)
+        self.reset_client.call_async(request).add_done_callback(self._reset)
+
+    def _reset(self, future):
+        if self.phase != self.RESETTING:
+            return
+        reply = future.result()
+        if reply is None or not reply.success:
+            self.problem = f'reset failed: {reply.message if reply else "no reply"}'
+            return
+        self.phase = self.RUNNING
+        self.last_progress = time.monotonic()
+
+    def receive(self, msg):
+        """Collect a state of the running episode; detect gaps and the end."""
+        if self.episode_id is None or msg.episode != self.episode_id or self.finished:
+            return
+        expected = len(self.rows)
+        if msg.step < expected:
+            return  # a duplicate
+        if msg.step != expected:
+            self.problem = f'gap: step {msg.step} arrived after step {expected - 1}'
+            return
+        self.rows.append(state_row(msg))
+        self.last_progress = time.monotonic()
+        if msg.done or msg.step >= self.job.episode.steps:
+            self.finished = True
+
+    def release(self):
+        """Forget the job (after it finished or failed)."""
+        self.phase = self.IDLE
+        self.job = None
+        self.episode_id = None
+
+    def destroy(self):
+        """Remove the pair's ROS entities from the node."""
+        self.node.destroy_client(self.load_client)
+        self.node.destroy_client(self.reset_client)
+        self.node.destroy_subscription(self.subscription)
+
+
+class _Job:
+    def __init__(self, genome_index, episode_index, episode, learn, epsilon):
+        self.genome_index = genome_index
+        self.episode_index = episode_index
+        self.episode = episode
+        self.learn = learn
+        self.epsilon = epsilon
+        self.reruns = 0
+
+
+class RosEvaluator(Evaluator):
+    """Episodes over services on worker pairs; fitness from the world_state stream."""
+
+    def __init__(self, node, workers=2, spawn=False, episode_timeout=60.0, max_reruns=5,
+                 prefix=WORKER_PREFIX, discovery_timeout=60.0, logger=None):
+        """Spawn `workers` pairs (spawn=True), or find the running `/<prefix>K` pairs."""
+        self.node = node
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(node)
+        self.episode_timeout = episode_timeout
+        self.max_reruns = max_reruns
+        self.prefix = prefix
+        self.children = {}
+        self.reruns = 0
+        self.next_episode = int.from_bytes(os.urandom(3), 'big')  # ids differ between runs
+        self.world = World()
+        self.logger = logger or node.get_logger()
+        if spawn:
+            namespaces = [f'/{prefix}{k}' for k in range(workers)]
+            for namespace in namespaces:
+                self.children[namespace] = self._spawn(namespace)
+        else:
+            namespaces = self._discover(workers, discovery_timeout)
+        self.pairs = [WorkerPair(node, ns) for ns in namespaces]
+        self._wait(lambda: all(p.ready() for p in self.pairs), discovery_timeout,
+                   'the worker pairs to answer')
+
+    # -- worker pairs ----------------------------------------------------------------------
+
+    def _spawn(self, namespace):
+        common = ['--ros-args', '-r', f'__ns:={namespace}', '--log-level', 'warn']
+        sim = subprocess.Popen(['ros2', 'run', 'fgnp_sim', 'sim'] + common +
+                               ['-p', 'mode:=lockstep', '-p', 'publish_clock:=false'],
+                               start_new_session=True)
+        controller = subprocess.Popen(['ros2', 'run', 'fgnp_controller', 'run', '--no-learn']
+                                      + common, start_new_session=True)
+        return [sim, controller]
+
+    def _discover(self, workers, timeout):
+        pattern = re.compile(rf'^/{re.escape(self.prefix)}\d+$')
+        found = []
+
+        def enough():
+            names = self.node.get_node_names_and_namespaces()
+            sims = {ns for name, ns in names if name == 'sim' and pattern.match(ns)}
+            controllers = {ns for name, ns in names if name == 'controller' and
+                           pattern.match(ns)}
+            found[:] = sorted(sims & controllers, key=lambda ns: int(ns[len(self.prefix) + 1:]))
+            return len(found) >= workers
+        self._wait(enough, timeout, f'{workers} worker pairs /{self.prefix}K on the domain')
+        return found[:workers]
+
+    def _wait(self, condition, timeout, what):
+        deadline = time.monotonic() + timeout
+        while not condition():
+            if time.monotonic() > deadline:
+                raise RuntimeError(f'timed out after {timeout:.0f} s waiting for {what}')
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def _replace_pair(self, pair):
+        """Respawn a pair this evaluator started; drop a pair that someone else runs."""
+        index = self.pairs.index(pair)
+        pair.destroy()
+        if pair.namespace in self.children:
+            self._stop(self.children.pop(pair.namespace))
+            self.children[pair.namespace] = self._spawn(pair.namespace)
+            self.pairs[index] = WorkerPair(self.node, pair.namespace)
+            self.logger.warning(f'respawned worker pair {pair.namespace}')
+        else:
+            del self.pairs[index]
+            self.logger.warning(f'worker pair {pair.namespace} stopped answering; '
+                                f'{len(self.pairs)} left')
+            if not self.pairs:
+                raise RuntimeError('no worker pair is left')
+
+    # -- evaluation ------------------------------------------------------------------------
+
+    def evaluate(self, genomes, episodes, settings):
+        """Play every (genome, episode) on the pairs; return each genome's mean score."""
+        texts = [json.dumps(genome) for genome in genomes]
+        queue = [_Job(g, e, episode, settings.learn, settings.epsilon)
+                 for g in range(len(genomes)) for e, episode in enumerate(episodes)]
+        queue.reverse()  # pop() from the end takes them in order
+        results = {}
+        total = len(queue)
+        while len(results) < total:
+            for pair in list(self.pairs):
+                if pair.phase == WorkerPair.IDLE:
+                    if queue and pair.ready():
+                        job = queue.pop()
+                        pair.start(job, self._episode_id(), texts[job.genome_index])
+                    continue
+                stalled = time.monotonic() - pair.last_progress > self.episode_timeout
+                if pair.finished:
+                    results[(pair.job.genome_index, pair.job.episode_index)] = score_episode(
+                        pair.rows, settings.fitness, self.world.half_length,
+                        self.world.half_width)
+                    pair.failures = 0
+                    pair.release()
+                elif pair.problem or stalled:
+                    job = pair.job
+                    reason = pair.problem or f'no progress for {self.episode_timeout:.0f} s'
+                    self._rerun(job, queue, reason, pair.namespace)
+                    pair.release()
+                    pair.failures += 1
+                    if stalled or pair.failures >= 3:
+                        self._replace_pair(pair)
+            self.executor.spin_once(timeout_sec=0.01)
+        return [mean_score([results[(g, e)] for e in range(len(episodes))])
+                for g in range(len(genomes))]
+
+    def _episode_id(self):
+        self.next_episode = (self.next_episode + 1) % _EPISODE_LIMIT
+        return self.next_episode
+
+    def _rerun(self, job, queue, reason, namespace):
+        job.reruns += 1
+        self.reruns += 1
+        if job.reruns > self.max_reruns:
+            raise RuntimeError(f'an episode failed {job.reruns} times, last on {namespace}: '
+                               f'{reason}')
+        self.logger.warning(f're-running an episode ({reason}, on {namespace})')
+        queue.append(job)
+
+    # -- shutdown --------------------------------------------------------------------------
+
+    @staticmethod
+    def _stop(children):
+        for child in children:
+            if child.poll() is None:
+                child.send_signal(signal.SIGINT)
+        for child in children:
+            try:
+                child.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                child.kill()
+                child.wait()
+
+    def close(self):
+        """Stop the pairs this evaluator spawned (by their process handles)."""
+        for pair in self.pairs:
+            pair.destroy()
+        self.pairs = []
+        for children in self.children.values():
+            self._stop(children)
+        self.children = {}
+        self.executor.remove_node(self.node)
+        self.executor.shutdown()

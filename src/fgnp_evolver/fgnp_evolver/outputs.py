@@ -1,0 +1,183 @@
+"""
+A run directory and the reporters that fill it.
+
+=================  ====================================================================
+file               content
+=================  ====================================================================
+config.yaml        the resolved config of the run
+best.json          the best genome found, loadable by the controller as it is; its
+                   `provenance` has fitness, breakdown, seed, config hash and generation
+history.csv        per generation: best, mean and std fitness, best so far, evaluations,
+                   wall-clock
+elites/            the top 5 of the last generation, elite_1.json (best) .. elite_5.json
+checkpoint.json    everything --resume needs; rewritten atomically after every generation
+test_report.*      the top elites on held-out episodes (JSON and Markdown)
+=================  ====================================================================
+
+Every file is written atomically (temporary file, then rename): a kill at any moment leaves
+the previous version intact.
+"""
+
+import csv
+import io
+import os
+import sys
+
+from fgnp_controller import genome as genomes
+from fgnp_controller.jsonio import JsonError, read_json, write_json_atomic, write_text_atomic
+import yaml
+
+from .config import config_hash, ConfigError, validate
+from .run import EvolutionState, Reporter
+
+CHECKPOINT_FORMAT = 'fgnp-checkpoint'
+CHECKPOINT_VERSION = 1
+HISTORY_FIELDS = ('generation', 'best_fitness', 'mean_fitness', 'std_fitness',
+                  'best_ever_fitness', 'evaluations', 'elapsed_s')
+
+
+class RunDirectoryError(RuntimeError):
+    """A run directory that cannot be used as asked (exists, or holds no checkpoint)."""
+
+
+def prepare(directory, force=False):
+    """Create a fresh run directory; refuse a non-empty one unless `force`."""
+    if os.path.isdir(directory) and os.listdir(directory) and not force:
+        raise RunDirectoryError(f'{directory} exists and is not empty: use --resume to go on '
+                                'with it, or --force to overwrite it')
+    os.makedirs(os.path.join(directory, 'elites'), exist_ok=True)
+
+
+def save_checkpoint(directory, config, state):
+    """Write checkpoint.json atomically."""
+    write_json_atomic(os.path.join(directory, 'checkpoint.json'), {
+        'format': CHECKPOINT_FORMAT, 'version': CHECKPOINT_VERSION, 'config': config,
+        'config_hash': config_hash(config), 'state': state.to_dict()})
+
+
+def load_checkpoint(directory):
+    """Read and check a run's checkpoint; return (config, EvolutionState)."""
+    path = os.path.join(directory, 'checkpoint.json')
+    if not os.path.isfile(path):
+        raise RunDirectoryError(f'{directory} has no checkpoint.json to resume from')
+    try:
+        document = read_json(path)
+    except JsonError as error:
+        raise RunDirectoryError(f'cannot resume: {error}') from None
+    if not isinstance(document, dict) or document.get('format') != CHECKPOINT_FORMAT or \
+            document.get('version') != CHECKPOINT_VERSION:
+        raise RunDirectoryError(f'{path} is not an FGNP checkpoint (version 1)')
+    try:
+        config = validate(document['config'], path)
+        fields = document['state']
+        state = EvolutionState(**fields)
+        for individual in state.population:
+            genomes.validate(individual)
+    except (ConfigError, genomes.GenomeError, KeyError, TypeError) as error:
+        raise RunDirectoryError(f'{path} is damaged: {error}') from None
+    return config, state
+
+
+def best_genome(config, state):
+    """Return the best genome with its provenance."""
+    best = dict(state.best['genome'])
+    best['provenance'] = {
+        'fitness': state.best['fitness'], 'breakdown': state.best['breakdown'],
+        'generation': state.best['generation'], 'seed': config['seed'],
+        'config_hash': config_hash(config), 'wall_contacts': state.best['wall_contacts'],
+        'episodes': config['episodes'], 'steps': config['steps'],
+        'made_by': 'ros2 run fgnp_evolver evolve'}
+    return best
+
+
+def history_csv(history):
+    """Return history rows as CSV text."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=HISTORY_FIELDS, lineterminator='\n')
+    writer.writeheader()
+    for row in history:
+        writer.writerow({k: row[k] for k in HISTORY_FIELDS})
+    return buffer.getvalue()
+
+
+class RunDirectoryReporter(Reporter):
+    """Write config, best, history, elites and the checkpoint after every generation."""
+
+    def __init__(self, directory):
+        """Write into `directory` (prepared, or resumed)."""
+        self.directory = directory
+
+    def start(self, config, state):
+        """Record the resolved config."""
+        write_text_atomic(os.path.join(self.directory, 'config.yaml'),
+                          yaml.safe_dump(config, sort_keys=False))
+
+    def generation(self, config, state, row):
+        """Rewrite the generation's files, checkpoint last."""
+        join = os.path.join
+        write_json_atomic(join(self.directory, 'best.json'), best_genome(config, state))
+        write_text_atomic(join(self.directory, 'history.csv'), history_csv(state.history))
+        os.makedirs(join(self.directory, 'elites'), exist_ok=True)
+        for rank, elite in enumerate(state.elites[:5], start=1):
+            document = dict(elite['genome'])
+            document['provenance'] = {'rank': rank, 'fitness': elite['fitness'],
+                                      'breakdown': elite['breakdown'],
+                                      'generation': elite['generation'],
+                                      'seed': config['seed'],
+                                      'config_hash': config_hash(config)}
+            write_json_atomic(join(self.directory, 'elites', f'elite_{rank}.json'), document)
+        save_checkpoint(self.directory, config, state)
+
+
+class ProgressReporter(Reporter):
+    """A progress bar on a terminal (generation, best, mean, ETA), plain lines otherwise."""
+
+    def __init__(self, stream=None):
+        """Report to `stream` (default stderr)."""
+        self.stream = stream or sys.stderr
+        self.bar = None
+
+    def start(self, config, state):
+        """Open the bar, or say where the run starts."""
+        if self.stream.isatty():
+            from tqdm import tqdm
+            self.bar = tqdm(total=config['generations'], initial=state.generation,
+                            desc='evolve', unit='gen', file=self.stream)
+        elif state.generation:
+            print(f'resuming at generation {state.generation}', file=self.stream)
+
+    def generation(self, config, state, row):
+        """Advance the bar, or print one line."""
+        if self.bar is not None:
+            self.bar.set_postfix(best=f"{row['best_fitness']:.1f}",
+                                 mean=f"{row['mean_fitness']:.1f}")
+            self.bar.update(1)
+        else:
+            print(f"generation {row['generation'] + 1}/{config['generations']}: best "
+                  f"{row['best_fitness']:.1f}, mean {row['mean_fitness']:.1f}, std "
+                  f"{row['std_fitness']:.1f}, evaluations {row['evaluations']}, "
+                  f"{row['elapsed_s']:.1f} s", file=self.stream, flush=True)
+
+    def finish(self, config, state):
+        """Close the bar."""
+        if self.bar is not None:
+            self.bar.close()
+
+
+def write_test_report(directory, rows):
+    """Write test_report.json and test_report.md; return the Markdown table."""
+    write_json_atomic(os.path.join(directory, 'test_report.json'), {'elites': rows})
+    lines = ['| elite | training fitness | test fitness | wall contacts | mean distance (m) '
+             '| steps within 10 cm |', '| ---: | ---: | ---: | ---: | ---: | ---: |']
+    for row in rows:
+        lines.append(f"| {row['rank']} | {row['training_fitness']:.1f} | {row['fitness']:.1f} "
+                     f"| {row['wall_contacts']} | {row['mean_distance']:.3f} "
+                     f"| {100 * row['near_share']:.1f} % |")
+    episodes = rows[0]['test_episodes'] if rows else 0
+    table = '\n'.join(lines)
+    text = (f'# Held-out test of the top elites\n\n{episodes} held-out episodes each (seeds '
+            'never used in training), controller test mode (epsilon-greedy, online '
+            f'learning). Fitness is the mean per episode; wall contacts are summed.\n\n'
+            f'{table}\n')
+    write_text_atomic(os.path.join(directory, 'test_report.md'), text)
+    return table

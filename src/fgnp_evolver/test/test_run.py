@@ -1,0 +1,192 @@
+"""The evolution loop: determinism, resume equivalence, run directory files, bad input."""
+
+import csv
+import itertools
+import json
+import os
+import subprocess
+import sys
+
+from fgnp_controller import genome as genomes
+from fgnp_evolver.config import ConfigError, load_config, merge, validate
+from fgnp_evolver.evaluation.local import LocalEvaluator
+from fgnp_evolver.outputs import (load_checkpoint, prepare, RunDirectoryError,
+                                  RunDirectoryReporter)
+from fgnp_evolver.run import evolve, held_out_test
+import pytest
+import yaml
+
+SMALL = {'generations': 4, 'population': 10, 'episodes': 2, 'steps': 60, 'seed': 11,
+         'hill_climbing': {'top': 2, 'every': 2, 'stagnation': 2, 'budget': 4},
+         'test': {'elites': 3, 'episodes': 2, 'learn': True, 'epsilon': 0.1}, 'workers': 1}
+
+
+def small_config(**changes):
+    return validate(merge(merge(load_config(), SMALL), changes))
+
+
+def ticking_clock():
+    counter = itertools.count()
+    return lambda: float(next(counter))  # a made-up clock, so the history is reproducible
+
+
+def run(directory, config, generations=None):
+    prepare(directory, force=True)
+    if generations is not None:
+        config = dict(config, generations=generations)
+    with LocalEvaluator(1) as evaluator:
+        return evolve(config, evaluator, reporters=[RunDirectoryReporter(directory)],
+                      clock=ticking_clock())
+
+
+def test_the_same_seed_gives_an_identical_history(tmp_path):
+    config = small_config()
+    run(tmp_path / 'a', config)
+    run(tmp_path / 'b', config)
+    assert (tmp_path / 'a' / 'history.csv').read_text() == \
+        (tmp_path / 'b' / 'history.csv').read_text()
+    assert (tmp_path / 'a' / 'best.json').read_text() == \
+        (tmp_path / 'b' / 'best.json').read_text()
+    run(tmp_path / 'c', small_config(seed=12))
+    assert (tmp_path / 'c' / 'history.csv').read_text() != \
+        (tmp_path / 'a' / 'history.csv').read_text()
+
+
+def test_a_resumed_run_ends_with_the_same_best(tmp_path):
+    config = small_config()
+    whole = run(tmp_path / 'whole', config)
+    run(tmp_path / 'part', config, generations=2)
+    saved_config, state = load_checkpoint(tmp_path / 'part')
+    assert state.generation == 2  # the resume starts with generation 2 (0-based)
+    with LocalEvaluator(1) as evaluator:
+        resumed = evolve(dict(saved_config, generations=4), evaluator, state,
+                         [RunDirectoryReporter(tmp_path / 'part')], clock=ticking_clock())
+    assert resumed.best == whole.best
+    strip = [{k: v for k, v in row.items() if k != 'elapsed_s'} for row in whole.history]
+    assert [{k: v for k, v in row.items() if k != 'elapsed_s'} for row in resumed.history] \
+        == strip
+    assert resumed.population == whole.population
+
+
+def test_the_run_directory_holds_every_file(tmp_path):
+    config = small_config()
+    state = run(tmp_path, config)
+    best = genomes.load(tmp_path / 'best.json')
+    assert best['provenance']['fitness'] == state.best['fitness']
+    assert set(best['provenance']['breakdown']) == {
+        'wall_bonus', 'pursuit_reward', 'speed_match', 'wall_penalty', 'moving_away_penalty',
+        'final_distance'}
+    assert best['provenance']['seed'] == 11 and len(best['provenance']['config_hash']) == 16
+    rows = list(csv.DictReader((tmp_path / 'history.csv').open()))
+    assert [int(r['generation']) for r in rows] == [0, 1, 2, 3]
+    assert set(rows[0]) == {'generation', 'best_fitness', 'mean_fitness', 'std_fitness',
+                            'best_ever_fitness', 'evaluations', 'elapsed_s'}
+    assert float(rows[-1]['best_ever_fitness']) == pytest.approx(state.best['fitness'])
+    elites = sorted(os.listdir(tmp_path / 'elites'))
+    assert elites == [f'elite_{k}.json' for k in range(1, 6)]
+    fitnesses = [genomes.load(tmp_path / 'elites' / name)['provenance']['fitness']
+                 for name in elites]
+    assert fitnesses == sorted(fitnesses, reverse=True)
+    assert yaml.safe_load((tmp_path / 'config.yaml').read_text()) == config
+
+
+def test_held_out_elites_are_tested_on_seeds_never_used_in_training(tmp_path):
+    config = small_config()
+    state = run(tmp_path, config)
+    with LocalEvaluator(1) as evaluator:
+        rows = held_out_test(config, state, evaluator)
+    assert [r['rank'] for r in rows] == [1, 2, 3]
+    for row in rows:
+        assert set(row) >= {'fitness', 'wall_contacts', 'mean_distance', 'near_share',
+                            'training_fitness'}
+        assert 0.0 <= row['near_share'] <= 1.0
+    from fgnp_evolver.evaluation import episodes_for, TEST_STREAM, TRAIN_STREAM
+    test_seeds = {e.world_seed for e in episodes_for(11, TEST_STREAM, 0, 2, 60)}
+    train_seeds = {e.world_seed for g in range(4)
+                   for e in episodes_for(11, TRAIN_STREAM, g, 2, 60)}
+    assert not test_seeds & train_seeds
+
+
+@pytest.mark.parametrize('change, words', [
+    ({'population': 1}, 'population'), ({'generations': 'many'}, 'generations'),
+    ({'mutation_probability': 1.5}, 'mutation_probability'), ({'colour': 'red'}, 'colour'),
+    ({'fitness': {'adjustments': [1, 2]}}, 'adjustments'),
+    ({'genome': {'time_range': [5, 1]}}, 'time_range'),
+    ({'backend': 'gpu'}, 'backend'),
+])
+def test_bad_configs_name_the_key(change, words):
+    with pytest.raises(ConfigError, match=words):
+        validate(merge(load_config(), change))
+
+
+def test_a_config_file_need_only_name_what_it_changes(tmp_path):
+    path = tmp_path / 'short.yaml'
+    path.write_text('generations: 7\nfitness:\n  pursuit_every_step: true\n')
+    config = load_config(path)
+    assert config['generations'] == 7 and config['population'] == 200
+    assert config['fitness']['pursuit_every_step'] is True
+    assert config['fitness']['adjustments'] == [20, 6, 50, 15, 500, 10]
+
+
+@pytest.mark.parametrize('text, words', [('[1, 2', 'not valid YAML'), ('- a\n- b\n', 'mapping'),
+                                         ('!!python/object:os.system {}', 'not valid YAML')])
+def test_unsafe_or_broken_yaml_is_refused(tmp_path, text, words):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=words):
+        load_config(path)
+
+
+def test_an_existing_run_directory_is_never_overwritten_without_force(tmp_path):
+    (tmp_path / 'keep.txt').write_text('mine')
+    with pytest.raises(RunDirectoryError, match='--force'):
+        prepare(tmp_path)
+    assert (tmp_path / 'keep.txt').read_text() == 'mine'
+
+
+def test_a_damaged_checkpoint_is_refused(tmp_path):
+    with pytest.raises(RunDirectoryError, match='no checkpoint'):
+        load_checkpoint(tmp_path)
+    (tmp_path / 'checkpoint.json').write_text('{"format": "fgnp-checkpoint", "version": 1')
+    with pytest.raises(RunDirectoryError, match='not valid JSON'):
+        load_checkpoint(tmp_path)
+    (tmp_path / 'checkpoint.json').write_text(json.dumps({'format': 'other'}))
+    with pytest.raises(RunDirectoryError, match='not an FGNP checkpoint'):
+        load_checkpoint(tmp_path)
+
+
+def evolve_command(*args, cwd):
+    return subprocess.run([sys.executable, '-m', 'fgnp_evolver.evolve', '--no-ros', *args],
+                          capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--population', '1'], 'population'),
+    (['--config', 'missing.yaml'], 'cannot read'),
+    (['--resume', 'nowhere'], 'no checkpoint'),
+])
+def test_the_command_refuses_bad_input_with_one_line(tmp_path, args, words):
+    result = evolve_command(*args, '--out', str(tmp_path / 'run'), cwd=tmp_path)
+    assert result.returncode == 2
+    assert words in result.stderr and 'Traceback' not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_the_command_runs_and_refuses_to_overwrite(tmp_path):
+    args = ['--generations', '2', '--population', '6', '--steps', '30', '--workers', '2',
+            '--out', str(tmp_path / 'run')]
+    result = evolve_command(*args, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert 'best.json' in result.stdout and 'ros2 run fgnp_controller run' in result.stdout
+    for name in ('best.json', 'history.csv', 'checkpoint.json', 'test_report.json',
+                 'test_report.md', 'config.yaml'):
+        assert (tmp_path / 'run' / name).is_file(), name
+    report = json.loads((tmp_path / 'run' / 'test_report.json').read_text())
+    assert len(report['elites']) == 5
+    again = evolve_command(*args, cwd=tmp_path)
+    assert again.returncode == 2 and '--force' in again.stderr
+    resumed = evolve_command('--resume', str(tmp_path / 'run'), '--generations', '3',
+                             cwd=tmp_path)
+    assert resumed.returncode == 0, resumed.stderr
+    rows = list(csv.DictReader((tmp_path / 'run' / 'history.csv').open()))
+    assert len(rows) == 3

@@ -1,0 +1,139 @@
+"""One episode, three ways, one answer: local, cluster and ros backends; gaps; the ros run."""
+
+import json
+import os
+import subprocess
+
+from conftest import wait_for
+from fgnp_controller import genome as genomes
+from fgnp_evolver.evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
+from fgnp_evolver.evaluation.local import LocalEvaluator
+from fgnp_msgs.msg import GenerationStats
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+import yaml
+
+STEPS = 120
+
+
+def sample_genomes(count=3):
+    from ament_index_python.packages import get_package_share_directory
+    path = os.path.join(get_package_share_directory('fgnp_evolver'), 'config', 'evolve.yaml')
+    with open(path) as stream:
+        config = yaml.safe_load(stream)['genome']
+    rng = np.random.default_rng(42)
+    example = genomes.load(os.path.join(get_package_share_directory('fgnp_controller'),
+                                        'examples', 'example_pursuit_avoid.json'))
+    return [example] + [genomes.random_genome(config['instances'], rng,
+                                              tuple(config['time_range']))
+                        for _ in range(count - 1)]
+
+
+EPISODES = episodes_for(5, TRAIN_STREAM, 0, 2, STEPS)
+SETTINGS = EvaluationSettings()
+
+
+@pytest.fixture(scope='module')
+def local_scores():
+    with LocalEvaluator(1) as evaluator:
+        return evaluator.evaluate(sample_genomes(), EPISODES, SETTINGS)
+
+
+def test_local_pool_equals_in_process(local_scores):
+    with LocalEvaluator(2) as evaluator:
+        assert evaluator.evaluate(sample_genomes(), EPISODES, SETTINGS) == local_scores
+
+
+def test_cluster_is_bit_identical_to_local(local_scores):
+    from fgnp_evolver.evaluation.cluster import ClusterEvaluator
+    with ClusterEvaluator(workers=2) as evaluator:
+        scores = evaluator.evaluate(sample_genomes(), EPISODES, SETTINGS)
+    assert [s.fitness for s in scores] == [s.fitness for s in local_scores]
+    assert scores == local_scores
+
+
+@pytest.fixture(scope='module')
+def ros_evaluator():
+    from fgnp_evolver.evolver_node import EvolverNode, RosEvaluator
+    rclpy.init()
+    node = EvolverNode(namespace='/t_backend')
+    evaluator = RosEvaluator(node, workers=2, spawn=True, episode_timeout=30.0,
+                             prefix='fgnp_tb')
+    yield evaluator
+    evaluator.close()
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+def test_ros_equals_local_within_rounding(ros_evaluator, local_scores):
+    scores = ros_evaluator.evaluate(sample_genomes(), EPISODES, SETTINGS)
+    for ros, local in zip(scores, local_scores):
+        assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+        for term, value in local.breakdown.items():
+            assert ros.breakdown[term] == pytest.approx(value, rel=1e-9, abs=1e-9)
+        assert ros.wall_contacts == local.wall_contacts
+    assert ros_evaluator.reruns == 0
+
+
+def test_a_dropped_world_state_is_detected_and_the_episode_re_run(ros_evaluator,
+                                                                   local_scores):
+    pair = ros_evaluator.pairs[0]
+    original = pair.receive
+    dropped = []
+
+    def drop_step_7_once(msg):
+        if msg.step == 7 and not dropped:
+            dropped.append(msg.episode)
+            return
+        original(msg)
+    pair.receive = drop_step_7_once
+    before = ros_evaluator.reruns
+    try:
+        scores = ros_evaluator.evaluate(sample_genomes(1), EPISODES, SETTINGS)
+    finally:
+        pair.receive = original
+    assert dropped
+    assert ros_evaluator.reruns == before + 1
+    assert scores[0].fitness == pytest.approx(local_scores[0].fitness, rel=1e-9)
+
+
+def test_evolve_with_the_ros_backend_and_spawned_workers(tmp_path, processes):
+    context = rclpy.Context()  # apart from the module's: its evaluator is still up
+    rclpy.init(context=context)
+    node = rclpy.create_node('stats_listener', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    stats, best = [], []
+    node.create_subscription(GenerationStats, '/evolver/stats', stats.append, 10)
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    node.create_subscription(String, '/evolver/best_genome', best.append, latched)
+    try:
+        run = processes.start('ros2', 'run', 'fgnp_evolver', 'evolve', '--generations', '3',
+                              '--population', '8', '--steps', '60', '--backend', 'ros',
+                              '--spawn-workers', '2', '--out', str(tmp_path / 'run'),
+                              cwd=str(tmp_path))
+        wait_for(lambda: run.poll() is not None, 'the run to finish',
+                 lambda t: executor.spin_once(timeout_sec=t), timeout=600)
+        out, err = run.communicate()
+        assert run.returncode == 0, err
+        wait_for(lambda: len(stats) >= 3 and best, 'the stats',
+                 lambda t: executor.spin_once(timeout_sec=t))
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        executor.shutdown()
+        rclpy.try_shutdown(context=context)
+    assert [s.generation for s in stats[-3:]] == [0, 1, 2]
+    document = genomes.loads(best[-1].data)
+    saved = json.loads((tmp_path / 'run' / 'best.json').read_text())
+    saved.pop('provenance')
+    assert document == saved
+    assert 'best.json' in out
+    # The spawned workers were stopped with the run: no pair answers any more.
+    listed = subprocess.run(['ps', '-eo', 'args'], capture_output=True, text=True).stdout
+    assert '__ns:=/fgnp_w0' not in listed and '__ns:=/fgnp_w1' not in listed
