@@ -13,17 +13,21 @@ export ROS_DOMAIN_ID=${FGNP_TEST_DOMAIN_ID:-$(( $$ % 90 + 10 ))}
 export PYTHONDONTWRITEBYTECODE=1
 
 echo "== colcon test (packages) =="
+rm -f build/*/pytest.xml build/system_tests/pytest.xml
 colcon test --executor sequential --event-handlers console_direct- \
   --pytest-args -p no:cacheprovider
 colcon test-result --verbose
 colcon_status=$?
 
 echo "== pytest tests/ (system) =="
-mkdir -p build/system_tests
-python -m pytest tests -p no:cacheprovider --junitxml=build/system_tests/pytest.xml
+# Kept out of build/, where `colcon test-result` would count it with the packages' results.
+system_xml=log/system_tests/pytest.xml
+mkdir -p log/system_tests
+rm -f "$system_xml"
+python -m pytest tests -p no:cacheprovider --junitxml="$system_xml"
 system_status=$?
 
-python scripts/test_summary.py build/*/pytest.xml build/system_tests/pytest.xml
+python scripts/test_summary.py build/*/pytest.xml "$system_xml"
 summary_status=$?
 if [ $colcon_status -ne 0 ] || [ $system_status -ne 0 ] || [ $summary_status -ne 0 ]; then
   exit 1

@@ -32,9 +32,10 @@ def test_pkg_executables_of_all_packages_lists_ours():
 
 def test_pkg_executables_full_path_is_under_lib():
     result = ros2('pkg', 'executables', '--full-path', 'fgnp_sim')
-    path = result.stdout.splitlines()[0]
-    assert path.endswith(os.path.join('lib', 'fgnp_sim', 'sim'))
-    assert os.access(path, os.X_OK)
+    paths = result.stdout.splitlines()
+    sim = [p for p in paths if p.endswith(os.path.join('lib', 'fgnp_sim', 'sim'))]
+    assert len(sim) == 1 and os.access(sim[0], os.X_OK)
+    assert all(os.path.isabs(p) for p in paths)
 
 
 def test_run_resolves_lib_package_executable_and_passes_arguments(tmp_path):

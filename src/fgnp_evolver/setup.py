@@ -23,6 +23,7 @@ setup(
     entry_points={
         'console_scripts': [
             'evolve = fgnp_evolver.evolve:main',
+            'plot = fgnp_evolver.plot:main',
         ],
     },
 )

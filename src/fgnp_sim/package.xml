@@ -15,8 +15,9 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- pymunk has no Debian/Ubuntu package and no rosdep key: it comes from PyPI
-       (requirements.txt at the repository root). -->
+  <exec_depend>ament_index_python</exec_depend>
+  <!-- pymunk, rosbags and foxglove-sdk (the live view) have no Debian/Ubuntu package and no
+       rosdep key: they come from PyPI (requirements.txt at the repository root). -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -23,6 +23,8 @@ setup(
     entry_points={
         'console_scripts': [
             'sim = fgnp_sim.sim_node:main',
+            'record = fgnp_sim.record_node:main',
+            'live_view = fgnp_sim.live_view_node:main',
         ],
     },
 )

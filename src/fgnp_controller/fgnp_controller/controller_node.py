@@ -9,12 +9,14 @@ Subscribes `world_state`, publishes `cmd_vel`: exactly one command for each stat
 """
 
 import argparse
+import os
 import sys
 
 from fgnp_msgs.msg import ActiveNode, WorldState
 from fgnp_msgs.srv import LoadGenome
 from fgnp_sim.observation import observe
 from fgnp_sim.parameters import Setting
+from fgnp_sim.recorder import Recorder
 from fgnp_sim.ros_main import spin_node
 from fgnp_sim.ros_parameters import declare_settings, validating_callback
 from fgnp_sim.sim_node import command_qos, world_state_qos
@@ -44,6 +46,8 @@ SETTINGS = (
             low=0.5, high=10.0),
     Setting('save_model', '', '', 'Write the online-learned Fuzzy-RL model here after '
             'every episode; empty: do not.'),
+    Setting('record', '', '', 'Record the default topics of this namespace into a new '
+            'rosbag2/MCAP bag here; empty: do not.'),
 )
 
 
@@ -71,11 +75,23 @@ class ControllerNode(Node):
         self.create_service(LoadGenome, '~/load_genome', self._on_load_genome)
         self._cmd = Twist()
         self._active = ActiveNode()
+        self.recorder = None
+        if self.settings['record']:
+            if os.path.exists(self.settings['record']):
+                raise ValueError(f"{self.settings['record']} exists: a bag is never "
+                                 'overwritten')
+            self.recorder = Recorder(self, self.settings['record'])
         if self.program is None:
             self.get_logger().info('no genome yet: waiting for ~/load_genome')
         else:
             path = self.settings['genome']
             self.get_logger().info(f'running {path} ({len(self.program.ids)} nodes)')
+
+    def destroy_node(self):
+        """Finish the bag being recorded, then destroy the node."""
+        if self.recorder is not None:
+            self.recorder.close()
+        super().destroy_node()
 
     def _on_change(self, changes):
         self.settings = dict(self.settings, **changes)
@@ -168,6 +184,9 @@ def parse_arguments(argv):
                         help='greedy, frozen Fuzzy-RL nodes (as during evolution)')
     parser.add_argument('--seed', type=int, help='base seed of branch draws and exploration')
     parser.add_argument('--save-model', help='write the online-learned model here')
+    parser.add_argument('--record', metavar='DIR',
+                        help='record world_state, cmd_vel, poses, active_node and /clock '
+                        'of this namespace into a new bag')
     return parser.parse_args(argv)
 
 
@@ -186,6 +205,8 @@ def main(args=None):
         overrides.append(Parameter('seed', value=options.seed))
     if options.save_model is not None:
         overrides.append(Parameter('save_model', value=options.save_model))
+    if options.record is not None:
+        overrides.append(Parameter('record', value=options.record))
     return spin_node(lambda: ControllerNode(parameter_overrides=overrides), argv)
 
 

@@ -43,6 +43,8 @@ def parser():
     p.add_argument('--force', action='store_true', help='overwrite an existing run directory')
     p.add_argument('--no-ros', action='store_true',
                    help='do not start the evolver node (no stats topics)')
+    p.add_argument('--record-best', metavar='DIR',
+                   help="record the best individual's held-out test episodes into a new bag")
     return p
 
 
@@ -86,6 +88,25 @@ def make_evaluator(config, args, node):
                         max_reruns=ros.get('max_reruns', 5))
 
 
+def record_best(config, best, directory):
+    """Replay the best genome's held-out test episodes in process and write them as a bag."""
+    from fgnp_sim.bag import BagWriter, write_episode
+
+    from .evaluation import episodes_for, play_episodes, TEST_STREAM
+    from .run import settings_from_config
+    genome = {k: v for k, v in best.items() if k != 'provenance'}
+    count = config.get('test', {}).get('episodes', 10) or 1
+    episodes = episodes_for(config['seed'], TEST_STREAM, 0, count, config['steps'])
+    played = play_episodes(genome, episodes, settings_from_config(config, test=True),
+                           trace=True)
+    with BagWriter(directory) as bag:
+        stamp = 0
+        for number, (states, _, active) in enumerate(played):
+            states = [s._replace(episode=number) for s in states]
+            stamp = write_episode(bag, states, 1.0 / 60.0, active, start_ns=stamp)
+    print(f'recorded the best individual on {len(played)} held-out episodes: {directory}')
+
+
 def _terminate(signum, frame):
     raise KeyboardInterrupt
 
@@ -99,6 +120,8 @@ def main(argv=None):
     node = evaluator = None
     out = None
     try:
+        if args.record_best and os.path.exists(args.record_best):
+            raise RunDirectoryError(f'{args.record_best} exists: a bag is never overwritten')
         config, state, out = resolve(args)
         if not args.no_ros:
             import rclpy
@@ -117,6 +140,8 @@ def main(argv=None):
             print(f'\nHeld-out test of the top {len(rows)} elites ({episodes} episodes each):'
                   f'\n{table}')
         best = best_genome(config, state)
+        if args.record_best:
+            record_best(config, best, args.record_best)
         path = os.path.join(out, 'best.json')
         print(f"\nbest.json: {path} (fitness {best['provenance']['fitness']:.1f}, "
               f"generation {best['provenance']['generation']})")

@@ -63,20 +63,33 @@ def _world(settings):
     return _worlds[key]
 
 
-def evaluate_genome(genome, episodes, settings):
-    """Play a genome on each episode in this process; return its mean EpisodeScore."""
+def play_episodes(genome, episodes, settings, trace=False):
+    """
+    Play a genome on the episodes in order, in this process, with one Program.
+
+    One Program for all of them, so in test mode the Fuzzy-RL nodes keep learning from one
+    episode to the next. Returns [(states, EpisodeScore, active nodes)]; the active nodes,
+    (id, type) per step, only with `trace`.
+    """
     world = _world(settings)
     config = world.config
     program = Program(genome, learn=settings.learn, epsilon=settings.epsilon,
                       branch_mode=settings.branch_mode,
-                      max_angular_speed=config.max_angular_speed, record_trace=False)
-    scores = []
+                      max_angular_speed=config.max_angular_speed, record_trace=trace)
+    types = dict(zip(program.ids, program.types))
+    played = []
     for episode in episodes:
         states = run_episode(world, program, episode.world_seed, episode.controller_seed,
                              episode.steps)
-        scores.append(score_episode(states, settings.fitness, world.half_length,
-                                    world.half_width))
-    return mean_score(scores)
+        score = score_episode(states, settings.fitness, world.half_length, world.half_width)
+        active = [(node_id, types[node_id]) for node_id in program.trace] if trace else None
+        played.append((states, score, active))
+    return played
+
+
+def evaluate_genome(genome, episodes, settings):
+    """Play a genome on each episode in this process; return its mean EpisodeScore."""
+    return mean_score([score for _, score, _ in play_episodes(genome, episodes, settings)])
 
 
 class Evaluator:

@@ -1,0 +1,157 @@
+"""Bags: the recorder's rosbag2/MCAP output read back by rosbags and by mcap, SIGTERM safe."""
+
+import glob
+import math
+import os
+from pathlib import Path
+import signal
+
+from conftest import wait_for
+from fgnp_msgs.msg import WorldState
+from fgnp_msgs.srv import ResetEpisode
+from geometry_msgs.msg import Twist
+from mcap_ros2.reader import read_ros2_messages
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosbags.highlevel import AnyReader
+import yaml
+
+
+@pytest.fixture
+def ros():
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('bag_test', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    yield node, executor
+    executor.remove_node(node)
+    node.destroy_node()
+    executor.shutdown()
+    rclpy.try_shutdown(context=context)
+
+
+def read_with_rosbags(path, topic):
+    with AnyReader([Path(path)]) as reader:
+        connections = [c for c in reader.connections if c.topic == topic]
+        return [reader.deserialize(raw, c.msgtype)
+                for c, _, raw in reader.messages(connections=connections)]
+
+
+def read_with_mcap(path, topic):
+    (mcap_file,) = glob.glob(os.path.join(path, '*.mcap'))
+    return [m.ros_msg for m in read_ros2_messages(mcap_file, topics=[topic])]
+
+
+def test_recorder_writes_exactly_what_was_published_and_finishes_on_sigterm(ros, processes,
+                                                                            tmp_path):
+    node, executor = ros
+    bag = tmp_path / 'bag'
+    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
+                               'world_state', 'cmd_vel', '--ros-args', '-r', '__ns:=/rec1')
+    reliable = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    states = node.create_publisher(WorldState, '/rec1/world_state', reliable)
+    commands = node.create_publisher(Twist, '/rec1/cmd_vel', reliable)
+
+    def spin(timeout):
+        executor.spin_once(timeout_sec=timeout)
+    wait_for(lambda: states.get_subscription_count() and commands.get_subscription_count(),
+             'the recorder to subscribe', spin)
+    for step in range(120):
+        msg = WorldState(episode=4, step=step, wall_contact=step % 7 == 0, done=step == 119)
+        msg.robot.x, msg.robot.theta, msg.ball.y = 0.01 * step, -0.5, math.pi / (step + 1)
+        msg.header.frame_id = 'field'
+        states.publish(msg)
+        if step % 2 == 0:
+            command = Twist()
+            command.linear.x, command.angular.z = 0.5 + step, -float(step)
+            commands.publish(command)
+    assert states.wait_for_all_acked() and commands.wait_for_all_acked()
+    code, _, err = processes.stop(recorder, signal.SIGTERM)
+    assert code == 0, err
+
+    metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert metadata['version'] == 9 and metadata['storage_identifier'] == 'mcap'
+    counts = {t['topic_metadata']['name']: t['message_count']
+              for t in metadata['topics_with_message_count']}
+    assert counts == {'/rec1/world_state': 120, '/rec1/cmd_vel': 60}
+    offered = metadata['topics_with_message_count'][0]['topic_metadata']['offered_qos_profiles']
+    assert offered and offered[0]['reliability'] in (1, 'reliable')
+    for reader in (read_with_rosbags, read_with_mcap):
+        decoded = reader(bag, '/rec1/world_state')
+        assert [m.step for m in decoded] == list(range(120))
+        assert [m.robot.x for m in decoded] == [0.01 * s for s in range(120)]
+        assert [m.ball.y for m in decoded] == [math.pi / (s + 1) for s in range(120)]
+        assert [m.wall_contact for m in decoded] == [s % 7 == 0 for s in range(120)]
+        assert decoded[-1].done and decoded[0].header.frame_id == 'field'
+        twists = reader(bag, '/rec1/cmd_vel')
+        assert [t.angular.z for t in twists] == [-float(s) for s in range(0, 120, 2)]
+
+
+def test_the_mcap_file_has_the_ros2_profile_and_schemas(ros, processes, tmp_path):
+    from mcap.reader import make_reader
+    node, executor = ros
+    bag = tmp_path / 'bag'
+    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
+                               '--ros-args', '-r', '__ns:=/rec2')
+    pub = node.create_publisher(WorldState, '/rec2/world_state',
+                                QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+    wait_for(lambda: pub.get_subscription_count(), 'the recorder',
+             lambda t: executor.spin_once(timeout_sec=t))
+    pub.publish(WorldState(step=1))
+    assert pub.wait_for_all_acked()
+    code, _, err = processes.stop(recorder, signal.SIGINT)
+    assert code == 0, err
+    (mcap_file,) = glob.glob(str(bag / '*.mcap'))
+    with open(mcap_file, 'rb') as stream:
+        reader = make_reader(stream)
+        header = reader.get_header()
+        summary = reader.get_summary()
+    assert header.profile == 'ros2'
+    schemas = {s.name: s for s in summary.schemas.values()}
+    assert schemas['fgnp_msgs/msg/WorldState'].encoding == 'ros2msg'
+    assert b'geometry_msgs/Pose2D robot' in schemas['fgnp_msgs/msg/WorldState'].data
+    assert {c.message_encoding for c in summary.channels.values()} == {'cdr'}
+    assert summary.statistics.message_count == 1
+
+
+def test_controller_run_with_record_records_its_namespace(ros, processes, tmp_path):
+    from ament_index_python.packages import get_package_share_directory
+    node, executor = ros
+    genome = os.path.join(get_package_share_directory('fgnp_controller'), 'examples',
+                          'example_pursuit_avoid.json')
+    bag = tmp_path / 'run_bag'
+    sim = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
+                          '__ns:=/rec3', '-p', 'mode:=lockstep', '-p', 'publish_clock:=false')
+    controller = processes.start('ros2', 'run', 'fgnp_controller', 'run', '--genome', genome,
+                                 '--record', str(bag), '--ros-args', '-r', '__ns:=/rec3')
+    client = node.create_client(ResetEpisode, '/rec3/sim/reset')
+    done = []
+    node.create_subscription(WorldState, '/rec3/world_state',
+                             lambda m: done.append(m) if m.done else None,
+                             QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+
+    def spin(timeout):
+        executor.spin_once(timeout_sec=timeout)
+    wait_for(client.service_is_ready, 'the simulator', spin)
+    # The recorder subscribes once the topics appear: wait until it listens to world_state.
+    wait_for(lambda: node.count_subscribers('/rec3/world_state') >= 3, 'the recorder', spin)
+    wait_for(lambda: node.count_subscribers('/rec3/controller/active_node') >= 1,
+             'the recorder on active_node', spin)
+    future = client.call_async(ResetEpisode.Request(episode=1, seed=2, max_steps=90))
+    wait_for(lambda: done, 'the episode', spin)
+    # A second, short episode: its end comes after the first one's on every reader.
+    client.call_async(ResetEpisode.Request(episode=2, seed=3, max_steps=5))
+    wait_for(lambda: len(done) == 2, 'the second episode', spin)
+    code, _, err = processes.stop(controller, signal.SIGINT)
+    assert code == 0, err
+    processes.stop(sim)
+    assert future.done()
+    states = read_with_rosbags(bag, '/rec3/world_state')
+    assert [s.step for s in states if s.episode == 1] == list(range(91))
+    assert len(read_with_mcap(bag, '/rec3/cmd_vel')) >= 90
+    active = [a for a in read_with_rosbags(bag, '/rec3/controller/active_node')
+              if a.episode == 1]
+    assert len(active) == 90 and {a.node_type for a in active} >= {'fuzzy_rl'}
