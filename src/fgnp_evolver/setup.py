@@ -12,6 +12,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/config/experiments', glob('config/experiments/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
@@ -24,6 +25,8 @@ setup(
         'console_scripts': [
             'evolve = fgnp_evolver.evolve:main',
             'plot = fgnp_evolver.plot:main',
+            'bench = fgnp_evolver.bench:main',
+            'experiment = fgnp_evolver.experiment:main',
         ],
     },
 )

@@ -150,6 +150,8 @@ class ControllerNode(Node):
         self._cmd.linear.x = linear
         self._cmd.angular.z = angular
         self.cmd_pub.publish(self._cmd)
+        if not self.active_pub.get_subscription_count():
+            return  # ~/active_node is for debugging and pictures: skip it when unheard
         active = self._active
         active.header = msg.header
         active.episode = msg.episode

@@ -23,9 +23,9 @@ import time
 
 from fgnp_msgs.msg import GenerationStats, WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
+from fgnp_sim.ros_main import fast_executor
 from fgnp_sim.sim_node import world_state_qos
 from fgnp_sim.world import World
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
@@ -35,6 +35,7 @@ from .fitness import mean_score, score_episode
 from .run import Reporter
 
 WORKER_PREFIX = 'fgnp_w'
+START_TIMEOUT = 10.0  # s from the reset's reply to the step-0 state before a re-run
 _EPISODE_LIMIT = 2 ** 32
 
 
@@ -110,8 +111,16 @@ class WorkerPair:
         self.failures = 0
 
     def ready(self):
-        """Tell whether both services are available."""
-        return self.load_client.service_is_ready() and self.reset_client.service_is_ready()
+        """
+        Tell whether the pair can play: services up, and sim and controller connected.
+
+        Services alone are not enough: a reset before the controller's world_state
+        subscription matches the simulator would lose the step-0 state and stall lockstep.
+        """
+        node, ns = self.node, self.namespace
+        return (self.load_client.service_is_ready() and self.reset_client.service_is_ready()
+                and node.count_subscribers(f'{ns}/world_state') >= 2
+                and node.count_publishers(f'{ns}/cmd_vel') >= 1)
 
     def start(self, job, episode_id, genome_json):
         """Begin a job: load the genome, then reset (continued in the callbacks)."""
@@ -192,7 +201,7 @@ class RosEvaluator(Evaluator):
                  prefix=WORKER_PREFIX, discovery_timeout=60.0, logger=None):
         """Spawn `workers` pairs (spawn=True), or find the running `/<prefix>K` pairs."""
         self.node = node
-        self.executor = SingleThreadedExecutor()
+        self.executor = fast_executor(context=node.context)
         self.executor.add_node(node)
         self.episode_timeout = episode_timeout
         self.max_reruns = max_reruns
@@ -278,6 +287,10 @@ class RosEvaluator(Evaluator):
                         pair.start(job, self._episode_id(), texts[job.genome_index])
                     continue
                 stalled = time.monotonic() - pair.last_progress > self.episode_timeout
+                if pair.phase == WorkerPair.RUNNING and not pair.rows and \
+                        time.monotonic() - pair.last_progress > START_TIMEOUT:
+                    pair.problem = f'no step-0 state {START_TIMEOUT:.0f} s after the reset'
+
                 if pair.finished:
                     results[(pair.job.genome_index, pair.job.episode_index)] = score_episode(
                         pair.rows, settings.fitness, self.world.half_length,

@@ -1,28 +1,59 @@
-"""The `main()` of every FGNP node: spin, shut down cleanly, report bad start-up input."""
+"""The `main()` of every FGNP node: spin, stop cleanly on a signal, report bad start-up input."""
 
+import signal
 import sys
+import threading
+import time
 
 import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
+
+DRAIN_SECONDS = 0.3  # after a stop request: handle what already arrived, for this long
 
 
-def spin_node(factory, args=None, executor=None):
+def fast_executor(context=None):
     """
-    Create a node with `factory()` and spin it until shut down; return an exit status.
+    Return the fastest single-threaded executor rclpy has.
 
-    SIGINT and SIGTERM end it cleanly (status 0). A parameter or start-up value that is
-    refused (ValueError, ParameterException) prints one line and returns 2, no traceback.
+    rclpy's EventsExecutor (C++, experimental in Jazzy) dispatches a lockstep round trip in a
+    fraction of the SingleThreadedExecutor's Python overhead; the latter is the fallback.
     """
-    rclpy.init(args=args)
+    try:
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
+    except ImportError:
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor(context=context)
+
+
+def spin_node(factory, args=None):
+    """
+    Create a node with `factory()` and spin it until SIGINT or SIGTERM; return an exit status.
+
+    The signals only set a flag (rclpy's own handlers are off), so a signal that comes while
+    the node is being built, or inside a callback, never leaves a half-made node or an open
+    bag behind: the loop ends, messages that already arrived are handled for a moment, then
+    the node is destroyed (its `destroy_node` finishes what it writes) and rclpy shuts down.
+    Status 0 then. A refused parameter or start-up value (ValueError, ParameterException)
+    prints one line and returns 2, no traceback.
+    """
+    stop = threading.Event()
+    previous = {}
+    for number in (signal.SIGINT, signal.SIGTERM):
+        previous[number] = signal.signal(number, lambda *_: stop.set())
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
+    executor = fast_executor()
     try:
         node = factory()
-        if executor is None:
-            rclpy.spin(node)
-        else:
-            executor.add_node(node)
-            executor.spin()
+        executor.add_node(node)
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+        deadline = time.monotonic() + DRAIN_SECONDS
+        while rclpy.ok() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.01)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ParameterException, ValueError) as error:
@@ -30,6 +61,10 @@ def spin_node(factory, args=None, executor=None):
         return 2
     finally:
         if node is not None:
+            executor.remove_node(node)
             node.destroy_node()
+        executor.shutdown()
         rclpy.try_shutdown()
+        for number, handler in previous.items():
+            signal.signal(number, handler)
     return 0

@@ -165,10 +165,13 @@ class SimNode(Node):
         self._state_msg = fill_world_state(self._state_msg, state, self.clock_ns)
         self.state_pub.publish(self._state_msg)
         stamp = self._state_msg.header.stamp
-        _fill_pose(self._robot_msg, stamp, state.robot_x, state.robot_y, state.robot_theta)
-        self.robot_pub.publish(self._robot_msg)
-        _fill_pose(self._ball_msg, stamp, state.ball_x, state.ball_y, 0.0)
-        self.ball_pub.publish(self._ball_msg)
+        # The pose topics are for viewers: no work for them while nobody listens.
+        if self.robot_pub.get_subscription_count():
+            _fill_pose(self._robot_msg, stamp, state.robot_x, state.robot_y, state.robot_theta)
+            self.robot_pub.publish(self._robot_msg)
+        if self.ball_pub.get_subscription_count():
+            _fill_pose(self._ball_msg, stamp, state.ball_x, state.ball_y, 0.0)
+            self.ball_pub.publish(self._ball_msg)
         if self.settings['publish_clock']:
             self._clock_msg.clock = stamp
             self.clock_pub.publish(self._clock_msg)

@@ -63,6 +63,14 @@ def _world(settings):
     return _worlds[key]
 
 
+def play_controller(controller, episodes, settings):
+    """Play any controller with reset/step/finish (a baseline) on the episodes; scores."""
+    world = _world(settings)
+    return [score_episode(run_episode(world, controller, e.world_seed, e.controller_seed,
+                                      e.steps), settings.fitness, world.half_length,
+                          world.half_width) for e in episodes]
+
+
 def play_episodes(genome, episodes, settings, trace=False):
     """
     Play a genome on the episodes in order, in this process, with one Program.

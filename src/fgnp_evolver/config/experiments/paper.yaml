@@ -1,0 +1,23 @@
+# The paper's claims, measured: `ros2 run fgnp_evolver experiment --config paper.yaml`.
+# Every arm is scored by Algorithm 1 on the same held-out episodes, whose seeds come from
+# `held_out.seed` (never a run seed), in the controller's test mode for the GNP arms.
+name: paper
+seeds: [0, 1, 2, 3, 4]       # one evolution per seed for every evolving arm
+evolve: {}                   # overrides of config/evolve.yaml for every run (paper settings)
+held_out:
+  seed: 20261212
+  episodes: 100
+  steps: 1000
+  learn: true                # the controller's test mode: epsilon-greedy, online learning
+  epsilon: 0.05
+arms:
+  gnp_fuzzy_rl:              # (a) the paper's system
+    kind: evolve
+    genome: genome.yaml
+  gnp_no_fuzzy_rl:           # (b) the same GNP with steering actions in place of Fuzzy-RL
+    kind: evolve
+    genome: genome_no_fuzzy_rl.yaml
+  fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
+    kind: fuzzy_rl_only
+  hand_written:              # (d) pursuit with wall avoidance by explicit rules
+    kind: rules

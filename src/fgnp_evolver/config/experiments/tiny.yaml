@@ -1,0 +1,23 @@
+# A tiny experiment for CI: two arms, two seeds, few generations.
+name: tiny
+seeds: [0, 1]
+evolve:
+  generations: 3
+  population: 8
+  steps: 60
+  hill_climbing: {top: 1, every: 2, stagnation: 0, budget: 2}
+  test: {elites: 2, episodes: 1}
+  workers: 2
+held_out:
+  seed: 7
+  episodes: 3
+  steps: 60
+  learn: true
+  epsilon: 0.05
+arms:
+  gnp_fuzzy_rl:
+    kind: evolve
+    genome: genome.yaml
+  gnp_no_fuzzy_rl:
+    kind: evolve
+    genome: genome_no_fuzzy_rl.yaml

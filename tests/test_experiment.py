@@ -1,0 +1,103 @@
+"""The experiment pipeline on the tiny config: every file, consistent tables, resume, identity."""
+
+import hashlib
+import json
+import os
+import subprocess
+
+from fgnp_controller import genome as genomes
+import numpy as np
+import pytest
+
+
+def tiny_config():
+    from ament_index_python.packages import get_package_share_directory
+    return os.path.join(get_package_share_directory('fgnp_evolver'), 'config', 'experiments',
+                        'tiny.yaml')
+
+
+def experiment(out, work, cwd):
+    return subprocess.run(['ros2', 'run', 'fgnp_evolver', 'experiment', '--config',
+                           tiny_config(), '--out', str(out), '--work', str(work)],
+                          capture_output=True, text=True, cwd=cwd, timeout=600)
+
+
+def digests(directory):
+    return {os.path.relpath(os.path.join(root, name), directory):
+            hashlib.sha256(open(os.path.join(root, name), 'rb').read()).hexdigest()
+            for root, _, names in os.walk(directory) for name in names}
+
+
+@pytest.fixture(scope='module')
+def results(tmp_path_factory):
+    where = tmp_path_factory.mktemp('experiment')
+    result = experiment(where / 'results', where / 'work', where)
+    assert result.returncode == 0, result.stderr
+    return where, result.stdout
+
+
+def test_every_output_file_is_produced(results):
+    where, stdout = results
+    out = where / 'results'
+    for name in ('summary.json', 'summary.md', 'curves.png', 'best_trajectory.png',
+                 'best_graph.png', 'best.json', 'experiment.yaml',
+                 'showcase_bag/metadata.yaml'):
+        assert (out / name).is_file(), name
+    for arm in ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl'):
+        for seed in (0, 1):
+            for name in ('history.csv', 'best.json', 'held_out.json'):
+                assert (out / arm / f'seed_{seed}' / name).is_file()
+            assert 'elapsed' not in (out / arm / f'seed_{seed}' / 'history.csv').read_text()
+    genomes.load(out / 'best.json')
+    assert '| gnp_fuzzy_rl |' in stdout
+
+
+def test_the_tables_equal_what_the_per_run_files_give(results):
+    where, _ = results
+    out = where / 'results'
+    summary = json.loads((out / 'summary.json').read_text())
+    markdown = (out / 'summary.md').read_text()
+    for arm in ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl'):
+        runs = [json.loads((out / arm / f'seed_{s}' / 'held_out.json').read_text())
+                for s in (0, 1)]
+        fitness = [r['held_out']['fitness'] for r in runs]
+        stats = summary['arms'][arm]['held_out_fitness']
+        assert stats['mean'] == pytest.approx(np.mean(fitness))
+        assert stats['std'] == pytest.approx(np.std(fitness))
+        assert (stats['min'], stats['max']) == (min(fitness), max(fitness))
+        assert f"{np.mean(fitness):.1f} ({np.std(fitness):.1f})" in markdown
+        contacts = [r['held_out']['wall_contacts'] for r in runs]
+        assert summary['arms'][arm]['held_out_wall_contacts']['mean'] == np.mean(contacts)
+    from scipy.stats import mannwhitneyu
+    a = [json.loads((out / 'gnp_fuzzy_rl' / f'seed_{s}' / 'held_out.json').read_text())
+         ['held_out']['fitness'] for s in (0, 1)]
+    b = [json.loads((out / 'gnp_no_fuzzy_rl' / f'seed_{s}' / 'held_out.json').read_text())
+         ['held_out']['fitness'] for s in (0, 1)]
+    test = summary['tests']['gnp_fuzzy_rl vs gnp_no_fuzzy_rl']
+    assert test['p_value'] == pytest.approx(mannwhitneyu(a, b).pvalue)
+    best = max(a)
+    assert summary['claims']['best_held_out_fitness'] == best
+    assert summary['claims']['claim_1_fitness_4000'] == (best >= 4000)
+
+
+def test_rerunning_skips_finished_runs_and_the_same_seeds_give_the_same_files(results):
+    where, _ = results
+    before = digests(where / 'results')
+    again = experiment(where / 'results', where / 'work', where)
+    assert again.returncode == 0, again.stderr
+    assert again.stdout.count('done before') == 4
+    assert digests(where / 'results') == before
+    fresh = experiment(where / 'fresh', where / 'fresh_work', where)
+    assert fresh.returncode == 0, fresh.stderr
+    assert digests(where / 'fresh') == before
+
+
+def test_a_bad_experiment_config_is_one_line(tmp_path):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('name: x\nseeds: [-1]\nheld_out: {seed: 1, episodes: 1, steps: 1}\n'
+                   'arms: {a: {kind: evolve, genome: genome.yaml}}\n')
+    result = subprocess.run(['ros2', 'run', 'fgnp_evolver', 'experiment', '--config',
+                             str(bad)], capture_output=True, text=True, cwd=tmp_path,
+                            timeout=120)
+    assert result.returncode == 2
+    assert 'seeds' in result.stderr and 'Traceback' not in result.stderr
