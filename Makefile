@@ -6,7 +6,7 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build evolve test lint lock clean
+.PHONY: all setup build evolve test fuzz soak bench lint lock clean
 
 all: build
 
@@ -24,6 +24,18 @@ evolve: build
 
 test: build
 	@bash scripts/test.sh
+
+# The dedicated fuzz run: 10,000 or more generated cases per target (make test runs a sample).
+fuzz: build
+	@$(ENV) && FGNP_FUZZ=full ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST \
+		python -m pytest tests/test_fuzz.py -p no:cacheprovider -q
+
+# Four worker pairs playing episodes for ten minutes: losses, failed calls, memory.
+soak: build
+	@$(ENV) && ros2 run fgnp_evolver soak --pairs 4 --minutes 10 $(ARGS)
+
+bench: build
+	@$(ENV) && ros2 run fgnp_evolver bench $(ARGS)
 
 lint: build
 	@$(ENV) && colcon test --packages-select-regex fgnp_ --pytest-args -m linter \

@@ -27,6 +27,7 @@ setup(
             'plot = fgnp_evolver.plot:main',
             'bench = fgnp_evolver.bench:main',
             'experiment = fgnp_evolver.experiment:main',
+            'soak = fgnp_evolver.soak:main',
         ],
     },
 )

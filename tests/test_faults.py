@@ -1,0 +1,147 @@
+"""Faults: killed worker pairs, a killed evolver, signals, a lost cluster worker."""
+
+import csv
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+
+from conftest import wait_for
+from fgnp_evolver.evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
+from fgnp_evolver.evaluation.local import LocalEvaluator
+import pytest
+import rclpy
+from test_evolver_backends import sample_genomes
+
+EPISODES = episodes_for(9, TRAIN_STREAM, 0, 2, 200)
+SETTINGS = EvaluationSettings()
+
+
+@pytest.fixture(scope='module')
+def local_scores():
+    with LocalEvaluator(1) as evaluator:
+        return evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
+
+
+@pytest.mark.parametrize('victim', [0, 1], ids=['simulator', 'controller'])
+def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchanged(
+        victim, local_scores):
+    from fgnp_evolver.evolver_node import EvolverNode, RosEvaluator
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = EvolverNode(namespace='/t_fault', context=context)
+    evaluator = RosEvaluator(node, workers=2, spawn=True, episode_timeout=5.0,
+                             prefix='fgnp_tf')
+    try:
+        pair = evaluator.pairs[0]
+        doomed = evaluator.children[pair.namespace][victim]
+        original = pair.receive
+
+        def kill_at_step_50(msg):
+            original(msg)
+            if msg.step == 50 and doomed.poll() is None:
+                doomed.send_signal(signal.SIGKILL)
+        pair.receive = kill_at_step_50
+        scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
+        assert doomed.poll() == -signal.SIGKILL
+        assert evaluator.reruns >= 1
+        assert evaluator.children[pair.namespace][victim] is not doomed  # respawned
+        for ros, local in zip(scores, local_scores):
+            assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+    finally:
+        evaluator.close()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def evolve(*args, cwd):
+    return subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.evolve', '--no-ros',
+                             '--workers', '1', *args], cwd=cwd, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+
+
+RUN = ['--generations', '8', '--population', '12', '--steps', '150', '--seed', '5']
+
+
+def best_of(directory):
+    best = json.loads((directory / 'best.json').read_text())
+    return best['provenance']['fitness'], {k: v for k, v in best.items() if k != 'provenance'}
+
+
+def test_an_evolver_killed_at_random_moments_resumes_to_the_same_result(tmp_path):
+    whole = evolve(*RUN, '--out', str(tmp_path / 'whole'), cwd=tmp_path)
+    assert whole.wait(timeout=600) == 0, whole.stderr.read()
+    rng = random.Random(3)
+    run = tmp_path / 'killed'
+    kills = 0
+    child = evolve(*RUN, '--out', str(run), cwd=tmp_path)
+    while True:
+        try:
+            code = child.wait(timeout=rng.uniform(0.5, 3.0))
+        except subprocess.TimeoutExpired:
+            child.send_signal(signal.SIGKILL)  # anywhere: evaluation or a checkpoint write
+            child.wait()
+            kills += 1
+            if (run / 'checkpoint.json').is_file():
+                from fgnp_evolver.outputs import load_checkpoint
+                load_checkpoint(run)  # never corrupt
+                child = evolve('--resume', str(run), cwd=tmp_path)
+            else:
+                child = evolve(*RUN, '--out', str(run), '--force', cwd=tmp_path)
+            continue
+        assert code == 0, child.stderr.read()
+        break
+    assert kills >= 1
+    assert best_of(run) == best_of(tmp_path / 'whole')
+    rows = list(csv.DictReader((run / 'history.csv').open()))
+    assert [int(r['generation']) for r in rows] == list(range(8))
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_a_signal_stops_the_evolver_and_its_spawned_workers(tmp_path, sig):
+    run = subprocess.Popen(['ros2', 'run', 'fgnp_evolver', 'evolve', '--generations', '50',
+                            '--population', '6', '--steps', '100', '--backend', 'ros',
+                            '--spawn-workers', '1', '--out', str(tmp_path / 'run')],
+                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    try:
+        wait_for(lambda: (tmp_path / 'run' / 'checkpoint.json').is_file() or
+                 run.poll() is not None, 'the first generation', timeout=300)
+        run.send_signal(sig)
+        out, err = run.communicate(timeout=60)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    assert run.returncode == 130, err
+    assert 'resume with --resume' in err and 'Traceback' not in err
+    listed = subprocess.run(['ps', '-eo', 'args'], capture_output=True, text=True).stdout
+    assert '__ns:=/fgnp_w0' not in listed  # the spawned pair is gone
+    from fgnp_evolver.outputs import load_checkpoint
+    _, state = load_checkpoint(tmp_path / 'run')
+    assert state.generation >= 1
+
+
+def test_a_lost_cluster_worker_has_its_tasks_re_run(local_scores):
+    from fgnp_evolver.evaluation.cluster import ClusterEvaluator
+    genome_list = sample_genomes(2) * 6
+    expected = [s.fitness for s in local_scores] * 6
+    with ClusterEvaluator(workers=2) as evaluator:
+        client = evaluator.client
+        pids = client.run(os.getpid)  # the worker processes this test's cluster started
+        futures = client.map(__import__('fgnp_evolver.evaluation', fromlist=['x'])
+                             .evaluate_genome, genome_list, episodes=EPISODES,
+                             settings=SETTINGS, pure=False)
+        wait_for(lambda: any(f.status == 'finished' for f in futures), 'the first task',
+                 timeout=120)
+        victim = sorted(pids.values())[0]
+        os.kill(victim, signal.SIGKILL)
+        results = client.gather(futures)
+        assert [r.fitness for r in results] == expected
+        deadline = time.monotonic() + 60
+        while victim in client.run(os.getpid).values():
+            assert time.monotonic() < deadline
+            time.sleep(0.2)
