@@ -1,6 +1,7 @@
 """
-`ros2 run fgnp_evolver soak [--pairs 4] [--minutes 10]`: worker pairs playing episodes
-continuously, to find leaks and losses. It is a command, not a test.
+`ros2 run fgnp_evolver soak`: worker pairs playing episodes continuously, to find leaks.
+
+`--pairs 4 --minutes 10` by default. It is a command, not a test.
 
 Every episode is checked step by step (a missing step is a detected loss and the episode is
 re-run); the command reports episodes and steps played, re-runs, failed service calls, and
