@@ -92,10 +92,17 @@ def default_config_path():
 def load_config(path=None):
     """Read a config file (default: the shipped one); raise ConfigError."""
     path = path or default_config_path()
+    document = read_yaml_mapping(path)
+    merged = merge(base_defaults(), document) if path != default_config_path() else document
+    return validate(merged, path)
+
+
+def read_yaml_mapping(path, limit=1024 * 1024):
+    """Read a YAML file of at most `limit` bytes with safe_load; it must be a mapping."""
     try:
         with open(path) as stream:
-            if os.fstat(stream.fileno()).st_size > 1024 * 1024:
-                raise ConfigError(f'{path}: larger than 1 MiB')
+            if os.fstat(stream.fileno()).st_size > limit:
+                raise ConfigError(f'{path}: larger than {limit} bytes')
             document = yaml.safe_load(stream)
     except OSError as error:
         raise ConfigError(f'cannot read {path}: {error.strerror}') from None
@@ -103,8 +110,7 @@ def load_config(path=None):
         raise ConfigError(f'{path}: not valid YAML: {error}') from None
     if not isinstance(document, dict):
         raise ConfigError(f'{path}: a config is a mapping of keys to values')
-    merged = merge(base_defaults(), document) if path != default_config_path() else document
-    return validate(merged, path)
+    return document
 
 
 def base_defaults():

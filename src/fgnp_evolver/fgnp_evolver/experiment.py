@@ -31,7 +31,7 @@ import numpy as np
 import yaml
 
 from . import baselines
-from .config import ConfigError, load_config, merge, validate
+from .config import ConfigError, load_config, merge, read_yaml_mapping, validate
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
 from .evaluation.local import LocalEvaluator
 from .fitness import FitnessConfig, mean_score
@@ -43,15 +43,7 @@ KINDS = ('evolve', 'fuzzy_rl_only', 'rules')
 
 def load_experiment(path):
     """Read and check an experiment config (safe YAML); raise ConfigError."""
-    try:
-        with open(path) as stream:
-            config = yaml.safe_load(stream)
-    except OSError as error:
-        raise ConfigError(f'cannot read {path}: {error.strerror}') from None
-    except yaml.YAMLError as error:
-        raise ConfigError(f'{path}: not valid YAML: {error}') from None
-    if not isinstance(config, dict):
-        raise ConfigError(f'{path}: an experiment is a mapping')
+    config = read_yaml_mapping(path)
     for key in ('name', 'seeds', 'held_out', 'arms'):
         if key not in config:
             raise ConfigError(f'{path}: missing {key}')
