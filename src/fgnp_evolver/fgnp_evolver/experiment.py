@@ -36,7 +36,7 @@ from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_
 from .evaluation.local import LocalEvaluator
 from .fitness import FitnessConfig, mean_score
 from .outputs import load_checkpoint, prepare, RunDirectoryReporter
-from .run import evolve, score_dict
+from .run import evolve, Reporter, score_dict
 
 KINDS = ('evolve', 'fuzzy_rl_only', 'rules')
 
@@ -113,6 +113,25 @@ def convergence_generation(best_ever):
     return next(g for g, value in enumerate(best_ever) if value >= target)
 
 
+class RunProgress(Reporter):
+    """One line per generation of one run, placed in the whole experiment."""
+
+    def __init__(self, progress, index, total):
+        """Print through `progress`; the run is `index` of `total`."""
+        self.progress = progress
+        self.prefix = f'[{index}/{total}]'
+        self.done_runs = index - 1
+        self.total = total
+
+    def generation(self, config, state, row):
+        """Say the generation, its best, and how much of the experiment is done."""
+        generations = config['generations']
+        share = (self.done_runs + (row['generation'] + 1) / generations) / self.total
+        self.progress(f"{self.prefix} generation {row['generation'] + 1}/{generations}: best "
+                      f"{row['best_fitness']:.1f}, mean {row['mean_fitness']:.1f}; experiment "
+                      f'{100 * share:.0f} % done')
+
+
 class Experiment:
     """One experiment: its config, work and results directories, and an evaluator."""
 
@@ -143,7 +162,8 @@ class Experiment:
         self.progress(f'[{index}/{total}] {name} seed {seed}: evolving '
                       f"{config['generations'] - (state.generation if state else 0)} "
                       'generations')
-        state = evolve(config, self.evaluator, state, [RunDirectoryReporter(work)])
+        state = evolve(config, self.evaluator, state,
+                       [RunDirectoryReporter(work), RunProgress(self.progress, index, total)])
         best = read_json(os.path.join(work, 'best.json'))
         genome = {k: v for k, v in best.items() if k != 'provenance'}
         episodes, settings = held_out_settings(self.config, FitnessConfig(**config['fitness']))
