@@ -31,10 +31,12 @@ experiment: build
 test: build
 	@bash scripts/test.sh
 
-# The dedicated fuzz run: 10,000 or more generated cases per target (make test runs a sample).
+# The dedicated fuzz run: 10,000 or more generated cases per target (make test runs a sample);
+# it prints how many cases each target tried. ARGS="-k huge" picks targets.
 fuzz: build
 	@$(ENV) && FGNP_FUZZ=full ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST \
-		python -m pytest tests/test_fuzz.py -p no:cacheprovider -q
+		python -m pytest tests/test_fuzz.py -p no:cacheprovider -q --timeout 0 \
+		--hypothesis-show-statistics --durations 0 $(ARGS)
 
 # Four worker pairs playing episodes for ten minutes: losses, failed calls, memory.
 soak: build

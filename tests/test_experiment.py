@@ -1,5 +1,6 @@
 """The experiment pipeline on the tiny config: every file, consistent tables, resume, identity."""
 
+import csv
 import hashlib
 import json
 import os
@@ -75,6 +76,17 @@ def test_the_tables_equal_what_the_per_run_files_give(results):
          ['held_out']['fitness'] for s in (0, 1)]
     test = summary['tests']['gnp_fuzzy_rl vs gnp_no_fuzzy_rl']
     assert test['p_value'] == pytest.approx(mannwhitneyu(a, b).pvalue)
+
+    def generation_best(arm, seed):
+        with open(out / arm / f'seed_{seed}' / 'history.csv') as stream:
+            return np.mean([float(row['best_fitness']) for row in csv.DictReader(stream)])
+    a_training = [generation_best('gnp_fuzzy_rl', s) for s in (0, 1)]
+    stats = summary['arms']['gnp_fuzzy_rl']['training_mean_generation_best']
+    assert stats['mean'] == pytest.approx(np.mean(a_training))
+    assert f"{np.mean(a_training):.1f} ({np.std(a_training):.1f})" in markdown
+    b_training = [generation_best('gnp_no_fuzzy_rl', s) for s in (0, 1)]
+    assert summary['training_tests']['gnp_fuzzy_rl vs gnp_no_fuzzy_rl']['p_value'] == \
+        pytest.approx(mannwhitneyu(a_training, b_training).pvalue)
     best = max(a)
     assert summary['claims']['best_held_out_fitness'] == best
     assert summary['claims']['claim_1_fitness_4000'] == (best >= 4000)

@@ -89,17 +89,26 @@ def test_mutated_genomes_are_valid_or_get_a_clear_error(document):
     check_genome_text(json.dumps(document, allow_nan=True))
 
 
-@given(st.integers(1, 3000), st.sampled_from(['[', '{"a":']))
-def test_deep_nesting_gets_a_clear_error(depth, opener):
-    closer = ']' if opener == '[' else '}'
-    check_genome_text(opener * depth + ('1' if opener == '{"a":' else '') + closer * depth)
+@given(st.lists(st.sampled_from(['[', '{"a":']), min_size=1, max_size=3000))
+def test_deep_nesting_gets_a_clear_error(openers):
+    closers = ''.join(']' if opener == '[' else '}' for opener in reversed(openers))
+    check_genome_text(''.join(openers) + '1' + closers)
 
 
-@given(st.integers(0, 5000))
-def test_huge_genomes_get_a_clear_error_or_load(extra):
+DEFECTS = {
+    'none': lambda nodes: None,
+    'dangling connection': lambda nodes: nodes[-1].update(next=-1 + 10 ** 9),
+    'duplicate id': lambda nodes: nodes[-1].update(id=nodes[0]['id']),
+    'zero time': lambda nodes: nodes[-1].update(time=0),
+}
+
+
+@given(st.integers(0, 12000), st.sampled_from(sorted(DEFECTS)))
+def test_huge_genomes_get_a_clear_error_or_load(extra, defect):
     document = copy.deepcopy(EXAMPLE)
     document['nodes'] += [{'id': 100 + k, 'type': 'speed', 'time': 1, 'next': 1}
                           for k in range(extra)]
+    DEFECTS[defect](document['nodes'])
     check_genome_text(json.dumps(document))
 
 

@@ -156,3 +156,21 @@ def test_connection_genes_cover_every_connection(example):
     branches = sum(len(n.get('branches', [])) for n in example['nodes'])
     nexts = sum('next' in n for n in example['nodes'])
     assert len(genes) == branches + nexts
+
+
+def test_inlined_schema_judges_like_the_schema_with_references(example):
+    import jsonschema
+    with open(genomes.SCHEMA_PATH) as stream:
+        schema = json.load(stream)
+    inlined = genomes.inline_local_refs(schema)
+    assert '$ref' not in json.dumps(inlined) and '$ref' in json.dumps(schema)
+    bad_id, bad_next = copy.deepcopy(example), copy.deepcopy(example)
+    bad_id['nodes'][2]['id'] = -4
+    bad_next['nodes'][1]['next'] = 'x'
+    for document in (example, bad_id, bad_next):
+        original = [e.json_path for e in jsonschema.Draft202012Validator(schema)
+                    .iter_errors(document)]
+        assert [e.json_path for e in jsonschema.Draft202012Validator(inlined)
+                .iter_errors(document)] == original
+    with pytest.raises(genomes.GenomeError, match=r'^\$\.nodes\[2\]\.id'):
+        genomes.validate(bad_id)

@@ -8,7 +8,7 @@ hand-written rules) play the same episodes. Writes a results directory of small 
     <arm>/seed_<k>/history.csv, best.json, held_out.json     per run
     <arm>/held_out.json                                       fixed arms
     summary.json, summary.md     per arm: mean, std, min, max over seeds; the claims; tests
-    curves.png                   best fitness per generation, every arm (mean over seeds)
+    curves.png                   per arm, the mean over seeds of each generation's best and mean
     best_trajectory.png, best_graph.png, best.json, showcase_bag/   the best run of arm (a)
 
 The work directories (checkpoints) live under `runs/experiments/<name>`; rerunning the
@@ -104,6 +104,12 @@ def history_without_time(path):
     writer.writeheader()
     writer.writerows(rows)
     return buffer.getvalue()
+
+
+def mean_generation_best(path):
+    """Return the mean over generations of each generation's best training fitness."""
+    with open(path, newline='') as stream:
+        return float(np.mean([float(row['best_fitness']) for row in csv.DictReader(stream)]))
 
 
 def convergence_generation(best_ever):
@@ -210,7 +216,10 @@ class Experiment:
             runs[name] = []
             for seed in self.config['seeds']:
                 index += 1
-                runs[name].append(self.run_arm_seed(name, arm, seed, index, total))
+                summary = self.run_arm_seed(name, arm, seed, index, total)
+                history = os.path.join(self.results, name, f'seed_{seed}', 'history.csv')
+                summary['training_mean_generation_best'] = mean_generation_best(history)
+                runs[name].append(summary)
         fixed = {name: self.run_fixed_arm(name, arm) for name, arm in arms.items()
                  if arm['kind'] != 'evolve'}
         summary = aggregate(self.config, runs, fixed)
@@ -221,14 +230,12 @@ class Experiment:
 
     def pictures(self, runs):
         """Write the curves, and the best run's trajectory, graph, genome and bag."""
-        from .plots import history_figure
+        from .plots import arms_figure
         import matplotlib.pyplot as plt
-        curves = [os.path.join(self.results, name, f'seed_{s}', 'history.csv')
-                  for name in runs for s in self.config['seeds']]
-        if not curves:
+        if not runs:
             return
-        fig = history_figure(curves, [f'{name} s{s}' for name in runs
-                                      for s in self.config['seeds']])
+        fig = arms_figure({name: [os.path.join(self.results, name, f'seed_{s}', 'history.csv')
+                                  for s in self.config['seeds']] for name in runs})
         fig.savefig(os.path.join(self.results, 'curves.png'), dpi=110)
         plt.close(fig)
         first = next(iter(runs))
@@ -293,6 +300,8 @@ def aggregate(config, runs, fixed):
             'held_out_near_share': _stats([h['near_share'] for h in held]),
             'training_best_fitness': _stats([r['training_best_fitness'] for r in results]),
             'convergence_generation': _stats([r['convergence_generation'] for r in results]),
+            'training_mean_generation_best': _stats(
+                [r['training_mean_generation_best'] for r in results]),
         }
     for name, result in fixed.items():
         held = result['held_out']
@@ -302,12 +311,17 @@ def aggregate(config, runs, fixed):
                       'held_out_mean_distance': _stats([held['mean_distance']]),
                       'held_out_near_share': _stats([held['near_share']])}
     names = list(runs)
-    tests = {}
+    tests, training_tests = {}, {}
     for i, a in enumerate(names):
         for b in names[i + 1:]:
             tests[f'{a} vs {b}'] = compare(
                 [r['held_out']['fitness'] for r in runs[a]],
                 [r['held_out']['fitness'] for r in runs[b]])
+            # The same comparison on the training episodes: do the arms differ where they
+            # were selected, even where the held-out episodes show no difference?
+            training_tests[f'{a} vs {b}'] = compare(
+                [r['training_mean_generation_best'] for r in runs[a]],
+                [r['training_mean_generation_best'] for r in runs[b]])
     claims = {}
     if names:
         first = runs[names[0]]
@@ -326,12 +340,14 @@ def aggregate(config, runs, fixed):
             test = tests[f'{names[0]} vs {names[1]}']
             mean_a = arms[names[0]]['held_out_fitness']['mean']
             mean_b = arms[names[1]]['held_out_fitness']['mean']
+            claims['claim_3_p_value'] = test['p_value']
             claims['claim_3_a_beats_b'] = bool(mean_a > mean_b and test['p_value'] < 0.05)
         generations = config.get('evolve', {}).get('generations', load_config()['generations'])
         claims['claim_4_converges_within_50'] = all(
             g < 50 for g in claims['convergence_generations']) and generations >= 1
     return {'name': config['name'], 'seeds': config['seeds'],
-            'held_out': config['held_out'], 'arms': arms, 'tests': tests, 'claims': claims}
+            'held_out': config['held_out'], 'arms': arms, 'tests': tests,
+            'training_tests': training_tests, 'claims': claims}
 
 
 def summary_markdown(summary):
@@ -350,12 +366,21 @@ def summary_markdown(summary):
                      f"| {arm['held_out_wall_contacts']['mean']:.1f} "
                      f"| {arm['held_out_mean_distance']['mean']:.3f} "
                      f"| {100 * arm['held_out_near_share']['mean']:.1f} % |")
+    training = {name: arm['training_mean_generation_best']
+                for name, arm in summary['arms'].items() if arm['kind'] == 'evolve'}
+    if training:
+        lines += ['', "| arm | training: mean over generations of the generation's best, "
+                  'mean (std) [min, max] over seeds |', '| --- | ---: |']
+        lines += [f"| {name} | {f['mean']:.1f} ({f['std']:.1f}) [{f['min']:.1f}, "
+                  f"{f['max']:.1f}] |" for name, f in training.items()]
     if summary['tests']:
-        lines += ['', '| test (held-out fitness per seed) | U | p (two-sided) '
+        lines += ['', '| Mann-Whitney U test, per seed | U | p (two-sided) '
                   "| Cliff's delta |", '| --- | ---: | ---: | ---: |']
-        for name, test in summary['tests'].items():
-            lines.append(f"| {name} | {test['u']:.1f} | {test['p_value']:.4f} "
-                         f"| {test['cliffs_delta']:+.2f} |")
+        for label, key in (('held-out fitness', 'tests'),
+                           ("training generation's best", 'training_tests')):
+            for name, test in summary[key].items():
+                lines.append(f"| {label}: {name} | {test['u']:.1f} | {test['p_value']:.4f} "
+                             f"| {test['cliffs_delta']:+.2f} |")
     claims = summary['claims']
     if claims:
         lines += ['', '| claim | measured | holds |', '| --- | --- | --- |',
@@ -367,7 +392,8 @@ def summary_markdown(summary):
                   f"episodes | {claims['best_held_out_wall_contacts']} contact steps "
                   f"| {'yes' if claims['claim_2_zero_wall_contacts'] else 'no'} |"]
         if 'claim_3_a_beats_b' in claims:
-            lines.append('| 3. (a) beats (b) significantly | see the test above '
+            lines.append('| 3. (a) beats (b) significantly (held-out) | p = '
+                         f"{claims['claim_3_p_value']:.4f} "
                          f"| {'yes' if claims['claim_3_a_beats_b'] else 'no'} |")
         lines.append('| 4. converges within 50 generations (95 % of the final best) '
                      f"| generations {claims['convergence_generations']} "

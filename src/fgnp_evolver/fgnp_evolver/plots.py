@@ -177,6 +177,40 @@ def history_figure(paths, labels=None):
     return fig
 
 
+def arms_figure(arms):
+    """
+    Return the fitness curves of several arms, each the mean over its seeds' runs.
+
+    `arms` maps an arm's name to its runs' history.csv paths. Left: the generation's best,
+    with a band from the lowest to the highest seed; right: the population's mean.
+    """
+    fig, (best_ax, mean_ax) = plt.subplots(1, 2, figsize=(11, 4.4), sharex=True)
+    colours = plt.rcParams['axes.prop_cycle'].by_key()['color']
+    for k, (name, paths) in enumerate(arms.items()):
+        histories = [read_history(path) for path in paths]
+        length = min(len(h['generation']) for h in histories)
+        generation = histories[0]['generation'][:length] + 1
+        best = np.array([h['best_fitness'][:length] for h in histories])
+        mean = np.array([h['mean_fitness'][:length] for h in histories])
+        colour = colours[k % len(colours)]
+        label = f'{name} ({len(paths)} seeds)'
+        best_ax.plot(generation, best.mean(axis=0), color=colour, lw=1.8, label=label,
+                     gid=f'best_{k}')
+        best_ax.fill_between(generation, best.min(axis=0), best.max(axis=0), color=colour,
+                             alpha=0.15)
+        mean_ax.plot(generation, mean.mean(axis=0), color=colour, lw=1.8, label=label,
+                     gid=f'mean_{k}')
+    best_ax.set_title("generation's best (band: lowest to highest seed)", fontsize=10)
+    mean_ax.set_title("population's mean", fontsize=10)
+    for ax in (best_ax, mean_ax):
+        ax.set_xlabel('generation')
+        ax.set_ylabel('fitness (Algorithm 1)')
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 # -- graphs of individuals ----------------------------------------------------------------------
 
 def _branch_labels(genome, node):

@@ -104,6 +104,26 @@ def test_history_curves_of_several_runs(tmp_path):
     saved(fig, tmp_path / 'curves.png')
 
 
+def test_arm_curves_average_the_seeds_of_each_arm(tmp_path):
+    def history(name, offset):
+        rows = ['generation,best_fitness,mean_fitness,std_fitness,best_ever_fitness,'
+                'evaluations']
+        rows += [f'{g},{offset + 10 * g},{offset + 5 * g},2.0,{offset + 10 * g},{g}'
+                 for g in range(4)]
+        path = tmp_path / f'{name}.csv'
+        path.write_text('\n'.join(rows) + '\n')
+        return path
+    fig = plots.arms_figure({'a': [history('a0', 0.0), history('a1', 100.0)],
+                             'b': [history('b0', -50.0)]})
+    best = {line.get_gid(): line for line in fig.axes[0].lines}
+    mean = {line.get_gid(): line for line in fig.axes[1].lines}
+    assert list(best['best_0'].get_ydata()) == [50 + 10 * g for g in range(4)]
+    assert list(mean['mean_0'].get_ydata()) == [50 + 5 * g for g in range(4)]
+    assert list(best['best_1'].get_ydata()) == [-50 + 10 * g for g in range(4)]
+    assert list(best['best_1'].get_xdata()) == [1, 2, 3, 4]
+    saved(fig, tmp_path / 'arms.png')
+
+
 def test_animation_writes_a_gif_with_the_frames(episode, tmp_path):
     states, _ = episode
     path = tmp_path / 'episode.gif'
