@@ -26,6 +26,7 @@ _RX, _RY, _RT = STATE_INDEX['robot_x'], STATE_INDEX['robot_y'], STATE_INDEX['rob
 _BX, _BY = STATE_INDEX['ball_x'], STATE_INDEX['ball_y']
 _CONTACT = STATE_INDEX['wall_contact']
 FIELD_COLOUR = '#1d6b2a'
+UNREACHABLE_PER_COLUMN = 6  # nodes per column of a graph drawing's unreachable part
 
 
 def draw_field(ax, half_length, half_width, wall=0.03):
@@ -266,6 +267,19 @@ def genome_dot(genome, visits=None):
     return '\n'.join(lines) + '\n'
 
 
+def _node_spacing(position, graph):
+    """Return the smallest gap between columns, or half the gap within one, whichever is less."""
+    xs = sorted({round(float(x), 9) for x, _ in position.values()})
+    gaps = [b - a for a, b in zip(xs, xs[1:])]
+    by_layer = {}
+    for node_id, data in graph.nodes(data=True):
+        by_layer.setdefault(data['layer'], []).append(float(position[node_id][1]))
+    for ys in by_layer.values():
+        ys.sort()
+        gaps += [2.0 * (b - a) for a, b in zip(ys, ys[1:])]
+    return min(gaps + [1.0])
+
+
 def genome_figure(genome, visits=None, title=None):
     """
     Return a drawing of a genome in the paper's style.
@@ -278,20 +292,25 @@ def genome_figure(genome, visits=None, title=None):
     start = next(n for n, d in graph.nodes(data=True) if d['kind'] == 'start')
     depth = nx.single_source_shortest_path_length(graph, start)
     last = max(depth.values()) + 1
+    # Unreachable nodes go in columns of a few to the right, so that a genome with many of
+    # them (most evolved ones) keeps its reachable part readable.
+    unreachable = sorted(n for n in graph.nodes if n not in depth)
     for node_id in graph.nodes:
-        graph.nodes[node_id]['layer'] = depth.get(node_id, last)
+        graph.nodes[node_id]['layer'] = depth.get(node_id)
+    for k, node_id in enumerate(unreachable):
+        graph.nodes[node_id]['layer'] = last + k // UNREACHABLE_PER_COLUMN
     simple = nx.DiGraph(graph)
     position = nx.multipartite_layout(simple, subset_key='layer', scale=1.0)
     layers = max(d['layer'] for _, d in graph.nodes(data=True)) + 1
     fig, ax = plt.subplots(figsize=(max(8, 2.2 * layers), max(6, 0.5 * len(graph))))
     ax.set_aspect('equal')
     ax.axis('off')
-    size = 0.6 / max(4, max(sum(1 for _, d in graph.nodes(data=True) if d['layer'] == k)
-                            for k in range(layers)))
+    size = 0.42 * _node_spacing(position, graph)
     for source, target, data in graph.edges(data=True):
         (x0, y0), (x1, y1) = position[source], position[target]
+        colour = '0.3' if graph.nodes[source]['reachable'] else '0.82'
         arrow = patches.FancyArrowPatch((x0, y0), (x1, y1), arrowstyle='-|>',
-                                        mutation_scale=11, lw=0.7, color='0.3',
+                                        mutation_scale=11, lw=0.7, color=colour,
                                         connectionstyle='arc3,rad=0.15', shrinkA=12,
                                         shrinkB=12, zorder=1)
         ax.add_patch(arrow)
