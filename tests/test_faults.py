@@ -63,7 +63,12 @@ def evolve(*args, cwd):
                             stderr=subprocess.PIPE, text=True)
 
 
-RUN = ['--generations', '8', '--population', '12', '--steps', '150', '--seed', '5']
+# Long enough per generation (20 x 1000 steps) that kills land in evaluations and in
+# checkpoint writes, not only in the start-up.
+RUN = ['--generations', '8', '--population', '20', '--steps', '1000', '--seed', '5']
+
+
+KILLS = 5  # then the run may finish
 
 
 def best_of(directory):
@@ -78,13 +83,19 @@ def test_an_evolver_killed_at_random_moments_resumes_to_the_same_result(tmp_path
     run = tmp_path / 'killed'
     kills = 0
     child = evolve(*RUN, '--out', str(run), cwd=tmp_path)
+    # The first kill comes soon after the first checkpoint, so that there is always one
+    # however fast the machine; the later ones at random moments.
+    wait_for(lambda: (run / 'checkpoint.json').is_file() or child.poll() is not None,
+             'the first checkpoint', timeout=300)
+    delay = rng.uniform(0.0, 0.3)
     while True:
         try:
-            code = child.wait(timeout=rng.uniform(0.5, 3.0))
+            code = child.wait(timeout=delay)
         except subprocess.TimeoutExpired:
             child.send_signal(signal.SIGKILL)  # anywhere: evaluation or a checkpoint write
             child.wait()
             kills += 1
+            delay = rng.uniform(0.5, 3.0) if kills < KILLS else 600
             if (run / 'checkpoint.json').is_file():
                 from fgnp_evolver.outputs import load_checkpoint
                 load_checkpoint(run)  # never corrupt
