@@ -170,12 +170,16 @@ def history_figure(paths, labels=None):
         ax.fill_between(generation, history['mean_fitness'] - history['std_fitness'],
                         history['mean_fitness'] + history['std_fitness'], color=colour,
                         alpha=0.12)
+    _fitness_axes(ax)
+    fig.tight_layout()
+    return fig
+
+
+def _fitness_axes(ax):
     ax.set_xlabel('generation')
     ax.set_ylabel('fitness (Algorithm 1)')
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    return fig
 
 
 def arms_figure(arms):
@@ -204,10 +208,7 @@ def arms_figure(arms):
     best_ax.set_title("generation's best (band: lowest to highest seed)", fontsize=10)
     mean_ax.set_title("population's mean", fontsize=10)
     for ax in (best_ax, mean_ax):
-        ax.set_xlabel('generation')
-        ax.set_ylabel('fitness (Algorithm 1)')
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        _fitness_axes(ax)
     fig.tight_layout()
     return fig
 
