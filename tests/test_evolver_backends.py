@@ -79,8 +79,8 @@ def test_ros_equals_local_within_rounding(ros_evaluator, local_scores):
     assert ros_evaluator.reruns == 0
 
 
-def test_a_dropped_world_state_is_detected_and_the_episode_re_run(ros_evaluator,
-                                                                   local_scores):
+def test_a_dropped_world_state_is_detected_and_the_episode_re_run(
+        ros_evaluator, local_scores):
     pair = ros_evaluator.pairs[0]
     original = pair.receive
     dropped = []

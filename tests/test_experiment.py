@@ -66,7 +66,7 @@ def test_the_tables_equal_what_the_per_run_files_give(results):
         assert stats['mean'] == pytest.approx(np.mean(fitness))
         assert stats['std'] == pytest.approx(np.std(fitness))
         assert (stats['min'], stats['max']) == (min(fitness), max(fitness))
-        assert f"{np.mean(fitness):.1f} ({np.std(fitness):.1f})" in markdown
+        assert f'{np.mean(fitness):.1f} ({np.std(fitness):.1f})' in markdown
         contacts = [r['held_out']['wall_contacts'] for r in runs]
         assert summary['arms'][arm]['held_out_wall_contacts']['mean'] == np.mean(contacts)
     from scipy.stats import mannwhitneyu
@@ -83,7 +83,7 @@ def test_the_tables_equal_what_the_per_run_files_give(results):
     a_training = [generation_best('gnp_fuzzy_rl', s) for s in (0, 1)]
     stats = summary['arms']['gnp_fuzzy_rl']['training_mean_generation_best']
     assert stats['mean'] == pytest.approx(np.mean(a_training))
-    assert f"{np.mean(a_training):.1f} ({np.std(a_training):.1f})" in markdown
+    assert f'{np.mean(a_training):.1f} ({np.std(a_training):.1f})' in markdown
     b_training = [generation_best('gnp_no_fuzzy_rl', s) for s in (0, 1)]
     assert summary['training_tests']['gnp_fuzzy_rl vs gnp_no_fuzzy_rl']['p_value'] == \
         pytest.approx(mannwhitneyu(a_training, b_training).pvalue)

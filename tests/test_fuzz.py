@@ -256,6 +256,6 @@ def test_cmd_vel_with_any_values_keeps_the_simulator_finite(rig, linear, angular
         assert time.monotonic() < deadline, 'no state after the command'
         rig.executor.spin_once(timeout_sec=0.02)
     for state in rig.states[start:]:
-        assert all(math.isfinite(v) for v in (state.robot.x, state.robot.y,
-                                               state.command.linear.x,
-                                               state.command.angular.z))
+        values = (state.robot.x, state.robot.y, state.command.linear.x,
+                  state.command.angular.z)
+        assert all(math.isfinite(v) for v in values)
