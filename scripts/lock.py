@@ -1,4 +1,5 @@
-"""Write requirements.txt: every distribution pip installed in a venv, pinned.
+"""
+Write requirements.txt: every distribution pip installed in a venv, pinned.
 
 Usage: python scripts/lock.py < pip-inspect.json > requirements.txt
 Distributions without pip's RECORD (egg-info that the ROS wheels ship inside themselves) are

@@ -1,4 +1,5 @@
-"""Add up JUnit XML results and print one `total: N passed, N failed, N skipped` line.
+"""
+Add up JUnit XML results and print one `total: N passed, N failed, N skipped` line.
 
 Usage: python scripts/test_summary.py RESULT.xml [RESULT.xml ...]
 Exits 1 when a test failed or errored, or when no test ran at all.
