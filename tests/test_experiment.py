@@ -4,8 +4,10 @@ import csv
 import hashlib
 import json
 import os
+import signal
 import subprocess
 
+from conftest import wait_for
 from fgnp_controller import genome as genomes
 import numpy as np
 import pytest
@@ -102,6 +104,28 @@ def test_rerunning_skips_finished_runs_and_the_same_seeds_give_the_same_files(re
     fresh = experiment(where / 'fresh', where / 'fresh_work', where)
     assert fresh.returncode == 0, fresh.stderr
     assert digests(where / 'fresh') == before
+
+
+def test_sigterm_stops_the_experiment_and_the_same_command_resumes_it(results):
+    where, _ = results
+    command = ['ros2', 'run', 'fgnp_evolver', 'experiment', '--config', tiny_config(),
+               '--out', str(where / 'stopped'), '--work', str(where / 'stopped_work')]
+    run = subprocess.Popen(command, cwd=where, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    try:
+        wait_for(lambda: list((where / 'stopped_work').glob('*/seed_*/checkpoint.json')) or
+                 run.poll() is not None, 'the first checkpoint', timeout=300)
+        run.send_signal(signal.SIGTERM)
+        _, err = run.communicate(timeout=60)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    assert run.returncode == 130, err
+    assert 'run the same command again to resume' in err and 'Traceback' not in err
+    again = subprocess.run(command, cwd=where, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0, again.stderr
+    assert digests(where / 'stopped') == digests(where / 'results')
 
 
 def test_a_bad_experiment_config_is_one_line(tmp_path):

@@ -156,3 +156,40 @@ def test_a_lost_cluster_worker_has_its_tasks_re_run(local_scores):
         while victim in client.run(os.getpid).values():
             assert time.monotonic() < deadline
             time.sleep(0.2)
+
+
+def children_of(pid):
+    """Return the ids of a process's children, from /proc."""
+    with open(f'/proc/{pid}/task/{pid}/children') as stream:
+        return [int(child) for child in stream.read().split()]
+
+
+def alive(pid):
+    try:
+        with open(f'/proc/{pid}/stat') as stream:
+            return stream.read().split(') ')[-1][0] != 'Z'
+    except FileNotFoundError:
+        return False
+
+
+def test_sigterm_stops_the_soak_and_its_worker_pairs(tmp_path):
+    soak = subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.soak', '--pairs', '1',
+                             '--minutes', '5', '--steps', '50'], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    pair = []
+    try:
+        wait_for(lambda: len(children_of(soak.pid)) >= 2 or soak.poll() is not None,
+                 'the worker pair', timeout=120)
+        pair = children_of(soak.pid)
+        soak.send_signal(signal.SIGTERM)  # while the pair starts: the hardest moment
+        out, err = soak.communicate(timeout=60)
+    finally:
+        if soak.poll() is None:
+            soak.kill()
+            soak.wait()
+        leftovers = [pid for pid in pair if alive(pid)]
+        for pid in leftovers:  # only if the soak failed to stop what it started
+            os.kill(pid, signal.SIGKILL)
+    assert soak.returncode == 130, err
+    assert 'interrupted' in err and 'Traceback' not in err
+    assert pair and not leftovers  # the pair stopped: no orphans

@@ -26,6 +26,7 @@ import numpy as np
 
 from .config import load_config
 from .evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
+from .signals import interrupt_on_sigterm, INTERRUPTED
 
 
 def sample_genomes(count, seed=0, instances=None):
@@ -308,7 +309,12 @@ def main(argv=None):
                  'paper_population': 10}
     for key, value in sizes.items():
         setattr(args, key, value)
-    figures = run(args)
+    interrupt_on_sigterm()
+    try:
+        figures = run(args)
+    except KeyboardInterrupt:
+        print('\ninterrupted: no figures', file=sys.stderr)
+        return INTERRUPTED
     figures['sizes'] = sizes
     print(table(figures))
     if args.json:

@@ -10,7 +10,6 @@ progress bar (plain lines when not on a terminal), publishes `/evolver/stats` an
 import argparse
 import datetime
 import os
-import signal
 import sys
 
 from fgnp_controller.genome import GenomeError
@@ -19,6 +18,7 @@ from .config import ConfigError, load_config, merge, validate
 from .outputs import (best_genome, load_checkpoint, prepare, ProgressReporter,
                       RunDirectoryError, RunDirectoryReporter, write_test_report)
 from .run import evolve, held_out_test
+from .signals import interrupt_on_sigterm, INTERRUPTED
 
 OVERRIDES = ('generations', 'population', 'episodes', 'steps', 'seed', 'backend', 'workers')
 
@@ -107,16 +107,12 @@ def record_best(config, best, directory):
     print(f'recorded the best individual on {len(played)} held-out episodes: {directory}')
 
 
-def _terminate(signum, frame):
-    raise KeyboardInterrupt
-
-
 def main(argv=None):
     """Run the evolution; exit status 0, 2 for bad input, 130 when interrupted."""
     import rclpy.utilities
     argv = sys.argv if argv is None else argv
     args = parser().parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
-    signal.signal(signal.SIGTERM, _terminate)
+    interrupt_on_sigterm()
     node = evaluator = None
     out = None
     try:
@@ -156,7 +152,7 @@ def main(argv=None):
     except KeyboardInterrupt:
         if out:
             print(f'\ninterrupted: resume with --resume {out}', file=sys.stderr)
-        return 130
+        return INTERRUPTED
     finally:
         if evaluator is not None:
             evaluator.close()

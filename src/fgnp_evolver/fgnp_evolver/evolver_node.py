@@ -211,15 +211,21 @@ class RosEvaluator(Evaluator):
         self.next_episode = int.from_bytes(os.urandom(3), 'big')  # ids differ between runs
         self.world = World()
         self.logger = logger or node.get_logger()
-        if spawn:
-            namespaces = [f'/{prefix}{k}' for k in range(workers)]
-            for namespace in namespaces:
-                self.children[namespace] = self._spawn(namespace)
-        else:
-            namespaces = self._discover(workers, discovery_timeout)
-        self.pairs = [WorkerPair(node, ns) for ns in namespaces]
-        self._wait(lambda: all(p.ready() for p in self.pairs), discovery_timeout,
-                   'the worker pairs to answer')
+        self.pairs = []
+        try:
+            if spawn:
+                namespaces = [f'/{prefix}{k}' for k in range(workers)]
+                for namespace in namespaces:
+                    self.children[namespace] = self._spawn(namespace)
+            else:
+                namespaces = self._discover(workers, discovery_timeout)
+            self.pairs = [WorkerPair(node, ns) for ns in namespaces]
+            self._wait(lambda: all(p.ready() for p in self.pairs), discovery_timeout,
+                       'the worker pairs to answer')
+        except BaseException:
+            # Interrupted (or failed) while the pairs start: nobody else holds the handles.
+            self.close()
+            raise
 
     # -- worker pairs ----------------------------------------------------------------------
 
@@ -326,9 +332,11 @@ class RosEvaluator(Evaluator):
 
     @staticmethod
     def _stop(children):
+        # SIGTERM, not SIGINT: a child still starting Python ends silently on it (SIGINT
+        # there prints a fatal error), and a running node exits cleanly on either.
         for child in children:
             if child.poll() is None:
-                child.send_signal(signal.SIGINT)
+                child.send_signal(signal.SIGTERM)
         for child in children:
             try:
                 child.wait(timeout=10)

@@ -37,6 +37,7 @@ from .evaluation.local import LocalEvaluator
 from .fitness import FitnessConfig, mean_score
 from .outputs import load_checkpoint, prepare, RunDirectoryReporter
 from .run import evolve, Reporter, score_dict
+from .signals import interrupt_on_sigterm, INTERRUPTED
 
 KINDS = ('evolve', 'fuzzy_rl_only', 'rules')
 
@@ -410,6 +411,7 @@ def main(argv=None):
     p.add_argument('--work', help='work directory (default runs/experiments/<name>)')
     p.add_argument('--workers', type=int, default=0, help='local processes (0: every core)')
     args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    interrupt_on_sigterm()
     started = time.monotonic()
     try:
         config = load_experiment(args.config)
@@ -427,7 +429,7 @@ def main(argv=None):
         return 2
     except KeyboardInterrupt:
         print('\ninterrupted: run the same command again to resume', file=sys.stderr)
-        return 130
+        return INTERRUPTED
     print(summary_markdown(summary))
     print(f'results in {results} ({(time.monotonic() - started) / 60:.1f} min)')
     return 0

@@ -15,6 +15,7 @@ import time
 
 from .bench import sample_genomes
 from .evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
+from .signals import interrupt_on_sigterm, INTERRUPTED
 
 
 def rss_mb(pid):
@@ -50,11 +51,13 @@ def main(argv=None):
     import rclpy
 
     from .evolver_node import EvolverNode, RosEvaluator
+    interrupt_on_sigterm()
     rclpy.init()
     node = EvolverNode(namespace='/fgnp_soak')
-    evaluator = RosEvaluator(node, args.pairs, spawn=True, prefix='fgnp_soak_w')
+    evaluator = None
     genome_list = sample_genomes(4, seed=11)
     try:
+        evaluator = RosEvaluator(node, args.pairs, spawn=True, prefix='fgnp_soak_w')
         batch = 0
         episodes_played = 0
         warm = None
@@ -71,8 +74,12 @@ def main(argv=None):
         end = memory(evaluator)
         warm = warm or end
         elapsed = time.monotonic() - started
+    except KeyboardInterrupt:
+        print('\ninterrupted: no figures', file=sys.stderr)
+        return INTERRUPTED
     finally:
-        evaluator.close()
+        if evaluator is not None:
+            evaluator.close()
         node.destroy_node()
         rclpy.try_shutdown()
     growth = {name: 100.0 * (end[name] - warm[name]) / warm[name]
