@@ -26,6 +26,7 @@ from fgnp_msgs.srv import LoadGenome, ResetEpisode
 from fgnp_sim.ros_main import fast_executor
 from fgnp_sim.sim_node import world_state_qos
 from fgnp_sim.world import World
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
@@ -33,6 +34,7 @@ from std_msgs.msg import String
 from .evaluation import Evaluator
 from .fitness import mean_score, score_episode
 from .run import Reporter
+from .signals import check_interrupt, deferred
 
 WORKER_PREFIX = 'fgnp_w'
 START_TIMEOUT = 10.0  # s from the reset's reply to the step-0 state before a re-run
@@ -225,17 +227,35 @@ class RosEvaluator(Evaluator):
         except BaseException:
             # Interrupted (or failed) while the pairs start: nobody else holds the handles.
             self.close()
+            self._raise_if_interrupted()
             raise
+
+    def _raise_if_interrupted(self):
+        # rclpy's own SIGINT/SIGTERM handler shuts the context down first, and the next
+        # rclpy call fails with whatever error it meets: that is an interruption.
+        if not self.node.context.ok():
+            raise KeyboardInterrupt from None
+
+    def _spin(self, timeout):
+        try:
+            with deferred():
+                self.executor.spin_once(timeout_sec=timeout)
+        except ExternalShutdownException:
+            raise KeyboardInterrupt from None  # rclpy's own handler took SIGINT or SIGTERM
+        check_interrupt()
 
     # -- worker pairs ----------------------------------------------------------------------
 
     def _spawn(self, namespace):
         common = ['--ros-args', '-r', f'__ns:={namespace}', '--log-level', 'warn']
-        sim = subprocess.Popen(['ros2', 'run', 'fgnp_sim', 'sim'] + common +
-                               ['-p', 'mode:=lockstep', '-p', 'publish_clock:=false'],
-                               start_new_session=True)
-        controller = subprocess.Popen(['ros2', 'run', 'fgnp_controller', 'run', '--no-learn']
-                                      + common, start_new_session=True)
+        # A SIGTERM between a fork and the handle it returns would lose that child: it is
+        # held here and taken by the next _spin, once the caller keeps the handles.
+        with deferred():
+            sim = subprocess.Popen(['ros2', 'run', 'fgnp_sim', 'sim'] + common +
+                                   ['-p', 'mode:=lockstep', '-p', 'publish_clock:=false'],
+                                   start_new_session=True)
+            controller = subprocess.Popen(['ros2', 'run', 'fgnp_controller', 'run',
+                                           '--no-learn'] + common, start_new_session=True)
         return [sim, controller]
 
     def _discover(self, workers, timeout):
@@ -257,7 +277,7 @@ class RosEvaluator(Evaluator):
         while not condition():
             if time.monotonic() > deadline:
                 raise RuntimeError(f'timed out after {timeout:.0f} s waiting for {what}')
-            self.executor.spin_once(timeout_sec=0.05)
+            self._spin(0.05)
 
     def _replace_pair(self, pair):
         """Respawn a pair this evaluator started; drop a pair that someone else runs."""
@@ -279,6 +299,13 @@ class RosEvaluator(Evaluator):
 
     def evaluate(self, genomes, episodes, settings):
         """Play every (genome, episode) on the pairs; return each genome's mean score."""
+        try:
+            return self._evaluate(genomes, episodes, settings)
+        except Exception:
+            self._raise_if_interrupted()
+            raise
+
+    def _evaluate(self, genomes, episodes, settings):
         texts = [json.dumps(genome) for genome in genomes]
         queue = [_Job(g, e, episode, settings.learn, settings.epsilon)
                  for g in range(len(genomes)) for e, episode in enumerate(episodes)]
@@ -311,7 +338,7 @@ class RosEvaluator(Evaluator):
                     pair.failures += 1
                     if stalled or pair.failures >= 3:
                         self._replace_pair(pair)
-            self.executor.spin_once(timeout_sec=0.01)
+            self._spin(0.01)
         return [mean_score([results[(g, e)] for e in range(len(episodes))])
                 for g in range(len(genomes))]
 
