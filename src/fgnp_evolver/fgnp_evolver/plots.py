@@ -269,7 +269,7 @@ def genome_dot(genome, visits=None):
 
 
 def _node_spacing(position, graph):
-    """Return the smallest gap between columns, or half the gap within one, whichever is less."""
+    """Return the smallest gap between columns, or twice the gap within one if less."""
     xs = sorted({round(float(x), 9) for x, _ in position.values()})
     gaps = [b - a for a, b in zip(xs, xs[1:])]
     by_layer = {}
@@ -296,8 +296,8 @@ def genome_figure(genome, visits=None, title=None):
     # Unreachable nodes go in columns of a few to the right, so that a genome with many of
     # them (most evolved ones) keeps its reachable part readable.
     unreachable = sorted(n for n in graph.nodes if n not in depth)
-    for node_id in graph.nodes:
-        graph.nodes[node_id]['layer'] = depth.get(node_id)
+    for node_id, layer in depth.items():
+        graph.nodes[node_id]['layer'] = layer
     for k, node_id in enumerate(unreachable):
         graph.nodes[node_id]['layer'] = last + k // UNREACHABLE_PER_COLUMN
     simple = nx.DiGraph(graph)
