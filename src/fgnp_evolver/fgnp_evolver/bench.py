@@ -42,7 +42,8 @@ def engine_limit(steps):
     from fgnp_sim.world import World
     world = World()
     world.reset(seed=1)
-    world.drive.velocity = (0.5, 0.0)
+    for wheel in world.drive:  # both wheels rolling forward at 0.5 m/s
+        wheel.velocity = (0.5, 0.0)
     space_step, dt, substeps = world.space.step, world.substep_dt, world.config.substeps
     started = time.perf_counter()
     for _ in range(steps * substeps):

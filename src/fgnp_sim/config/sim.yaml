@@ -24,7 +24,6 @@
     max_linear_speed: 2.0       # m/s
     max_angular_speed: 20.0     # rad/s
     max_acceleration: 8.0       # m/s^2
-    max_angular_acceleration: 200.0   # rad/s^2
     ball_diameter: 0.0427       # m, golf ball
     ball_mass: 0.046            # kg
     ball_rolling_resistance: 0.05

@@ -67,9 +67,8 @@ WORLD_SETTINGS = (
     _num('max_linear_speed', 2.0, 'm/s', 0.01, 20.0, 'Commanded linear speed limit.'),
     _num('max_angular_speed', 20.0, 'rad/s', 0.01, 200.0, 'Commanded turn rate limit.'),
     _num('max_acceleration', 8.0, 'm/s^2', 0.1, 1000.0,
-         'Motor limit: the drive force is at most robot_mass times this.'),
-    _num('max_angular_acceleration', 200.0, 'rad/s^2', 1.0, 1.0e5,
-         'Motor limit on the turn: the drive torque is at most the moment times this.'),
+         'Traction and motor limit: each wheel pushes with at most robot_mass times this / 2 '
+         '(the turn comes from the two wheel forces).'),
     _num('ball_diameter', 0.0427, 'm', 0.005, 0.5, 'Ball diameter (a golf ball).'),
     _num('ball_mass', 0.046, 'kg', 0.001, 10.0, 'Ball mass.'),
     _num('ball_rolling_resistance', 0.05, '', 0.0, 1.0,
@@ -123,7 +122,6 @@ class WorldConfig:
     max_linear_speed: float = 2.0
     max_angular_speed: float = 20.0
     max_acceleration: float = 8.0
-    max_angular_acceleration: float = 200.0
     ball_diameter: float = 0.0427
     ball_mass: float = 0.046
     ball_rolling_resistance: float = 0.05

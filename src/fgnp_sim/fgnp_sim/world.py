@@ -24,6 +24,7 @@ ROBOT, BALL, WALL = 1, 2, 3
 GRAVITY = 9.81  # m/s^2, only for the ball's rolling resistance
 # Walls are thick, so that nothing tunnels through them at any speed the robot reaches.
 WALL_THICKNESS = 0.05  # m
+COLLISION_SLOP = 1e-4  # m of overlap the solver leaves uncorrected
 
 
 class State(NamedTuple):
@@ -106,7 +107,7 @@ class _Bodies(NamedTuple):
     robot_shape: pymunk.Shape
     ball_body: pymunk.Body
     ball_shape: pymunk.Shape
-    drive: pymunk.Body
+    drive: tuple  # the kinematic wheel bodies, left and right
 
 
 def _overlap_problem(space, robot_shape, ball_shape):
@@ -217,6 +218,9 @@ class World:
         c = self.config
         space = pymunk.Space()
         space.iterations = 10
+        # pymunk's default slop (0.1) is in its length unit, here metres: 10 cm of allowed
+        # overlap. A tenth of a millimetre suits bodies of centimetres.
+        space.collision_slop = COLLISION_SLOP
         static = space.static_body
         hl, hw, t = self.half_length, self.half_width, WALL_THICKNESS
         # Segment centre lines lie outside the field, so the inner faces are the boundary.
@@ -248,19 +252,25 @@ class World:
         robot_shape.elasticity = c.robot_elasticity
         robot_shape.friction = c.friction
         robot_shape.collision_type = ROBOT
-        # The drive: a kinematic body carries the wheel-commanded velocity; a pivot joint
-        # (no position correction) pulls the robot to it with at most the motor force,
-        # which also keeps the wheels from sliding sideways, and a gear joint does the turn.
-        drive = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        drive.position = robot_body.position
-        pivot = pymunk.PivotJoint(drive, robot_body, (0, 0), (0, 0))
-        pivot.max_bias = 0.0
-        pivot.max_force = c.robot_mass * c.max_acceleration
-        gear = pymunk.GearJoint(drive, robot_body, 0.0, 1.0)
-        gear.error_bias = 0.0
-        gear.max_bias = 0.0
-        gear.max_force = moment * c.max_angular_acceleration
-        space.add(robot_body, robot_shape, drive, pivot, gear)
+        # The drive: two wheels, each a ground contact that grips with at most half the
+        # traction force (robot_mass x max_acceleration / 2), in any direction together (a
+        # friction circle). A kinematic body per wheel carries that wheel's commanded rolling
+        # velocity; a velocity-only pivot joint at the wheel pulls the body to it within the
+        # force limit, which also keeps the wheel from sliding sideways. The turning torque is
+        # the two wheel forces times their lever arm, so a robot pressed against a wall can
+        # always spin free: wheels saturated in opposite directions hold nothing back.
+        grip = 0.5 * c.robot_mass * c.max_acceleration
+        wheels = []
+        for side in (1.0, -1.0):  # left (+y in the body frame), right
+            wheel = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            wheel.position = robot_body.local_to_world((0.0, side * 0.5 * c.wheel_base))
+            joint = pymunk.PivotJoint(wheel, robot_body, (0, 0), (0.0, side * 0.5 * c.wheel_base))
+            joint.max_bias = 0.0
+            joint.error_bias = 0.0
+            joint.max_force = grip
+            wheels.append((wheel, joint))
+        space.add(robot_body, robot_shape, *(part for pair in wheels for part in pair))
+        drive = tuple(wheel for wheel, _ in wheels)
 
         r = self.ball_radius
         ball_body = pymunk.Body(c.ball_mass, pymunk.moment_for_circle(c.ball_mass, 0, r))
@@ -316,18 +326,19 @@ class World:
         linear, angular, problem = sanitise_command(
             linear, angular, c.max_linear_speed, c.max_angular_speed)
         left, right = wheel_speeds(linear, angular, c.wheel_base, c.max_wheel_speed)
-        speed = 0.5 * (left + right)
-        self.drive.angular_velocity = (right - left) / c.wheel_base
         if self._next_kick == self.step_count:
             self._kick()
         self.wall_contact = False
         body = self.robot_body
-        drive = self.drive
+        left_wheel, right_wheel = self.drive
         space_step = self.space.step
         dt = self.substep_dt
         for _ in range(c.substeps):
             heading = body.angle
-            drive.velocity = (speed * math.cos(heading), speed * math.sin(heading))
+            cos, sin = math.cos(heading), math.sin(heading)
+            # Each wheel rolls along the heading at its own speed and grips sideways.
+            left_wheel.velocity = (left * cos, left * sin)
+            right_wheel.velocity = (right * cos, right * sin)
             space_step(dt)
         self.step_count += 1
         self.time = self.step_count * c.control_period

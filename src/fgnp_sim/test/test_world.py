@@ -204,3 +204,42 @@ def test_corner_triangles_keep_the_robot_out_of_the_corner():
     corner_distance = abs(states[-1].robot_x - 0.75) + abs(states[-1].robot_y - 0.65)
     assert corner_distance > 0.07
     assert any(s.wall_contact for s in states)
+
+
+WALL_DIRECTIONS = {'east': 0.0, 'north': math.pi / 2, 'west': math.pi, 'south': -math.pi / 2}
+
+
+@pytest.mark.parametrize('turn', [(0.5, 20.0), (0.0, 20.0)], ids=['forward', 'on-the-spot'])
+@pytest.mark.parametrize('speed', [1.0, 2.0])
+@pytest.mark.parametrize('oblique', [0.0, 0.5, 1.0])
+@pytest.mark.parametrize('wall', sorted(WALL_DIRECTIONS))
+def test_robot_pressed_on_a_wall_turns_away(wall, oblique, speed, turn):
+    # A real two-wheeled robot spins free of a wall: the turn comes from the wheel forces,
+    # which a wall contact cannot hold back. Driven into the wall for 1 s, it then turns
+    # at least 90 degrees within 1 s.
+    direction = WALL_DIRECTIONS[wall]
+    world = World()
+    robot = Pose(0.2 * math.cos(direction), 0.2 * math.sin(direction), direction + oblique)
+    ball = Pose(-0.4 * math.cos(direction), -0.4 * math.sin(direction) + 0.1)
+    world.reset(robot=robot, ball=ball)
+    pressing = drive(world, speed, 0.0, 60)
+    assert any(state.wall_contact for state in pressing)
+    previous = pressing[-1].robot_theta
+    turned = 0.0
+    for state in drive(world, *turn, 60):
+        turned += math.remainder(state.robot_theta - previous, 2 * math.pi)
+        previous = state.robot_theta
+    assert turned > math.pi / 2
+
+
+def test_flush_robot_spins_on_the_spot():
+    # Face flush with the east wall, pushing into it, then a turn on the spot.
+    world = World()
+    half = 0.5 * world.config.robot_size
+    world.reset(robot=Pose(world.half_length - half - 1e-4, 0.0, 0.0), ball=Pose(0.0, 0.0))
+    drive(world, 1.0, 0.0, 30)
+    states = drive(world, 0.0, 10.0, 30)
+    assert all(abs(state.robot_x) < world.half_length for state in states)
+    turned = sum(math.remainder(b.robot_theta - a.robot_theta, 2 * math.pi)
+                 for a, b in zip(states, states[1:]))
+    assert turned > math.pi / 2
