@@ -15,8 +15,18 @@ printed) and are converted to SI here, once.
         if distance_to_ball grew since the previous step:                  F -= Fa4
     after the last step:  F += Fa5 - Fa6 * distance_to_ball (cm)
 
+"Grew" means by more than `moving_away_tolerance_cm` (default 0.01 cm, a tenth of a
+millimetre): a robot stalled against the ball or a wall jitters by micrometres in the contact
+solver, and the literal `> 0` would count that as moving away (about -1,500 an episode).
+0 gives the literal reading.
+
 `pursuit` is cos(angle_to_ball). With `pursuit_every_step` it counts at every step instead
 of only near a wall (the other reading of the paper's nesting; off by default).
+
+Beside the fitness, every score carries the behaviour it stands for (Algorithm 1 can be gamed,
+so fitness is never reported alone): wall-contact steps, the share of steps within Dw2 of a
+wall, the mean distance to the ball, the share of steps within Db1 of it, and the share of
+steps whose commanded speed is the level the ball distance asks for.
 """
 
 from dataclasses import asdict, dataclass
@@ -44,6 +54,7 @@ class FitnessConfig:
     wall_distances_cm: tuple = (20.0, 15.0)  # Dw1, Dw2, cm
     adjustments: tuple = (20.0, 6.0, 50.0, 15.0, 500.0, 10.0)  # Fa1..Fa6
     pursuit_every_step: bool = False
+    moving_away_tolerance_cm: float = 0.01  # growth of the ball distance that is moving away
 
     def __post_init__(self):
         """Check counts, order and finiteness, naming what is wrong."""
@@ -61,6 +72,12 @@ class FitnessConfig:
             raise ValueError('fitness.ball_distances_cm must increase')
         if not isinstance(self.pursuit_every_step, bool):
             raise ValueError('fitness.pursuit_every_step must be true or false')
+        tolerance = self.moving_away_tolerance_cm
+        if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) or \
+                not 0.0 <= tolerance <= 100.0:
+            raise ValueError('fitness.moving_away_tolerance_cm must be a number in [0, 100], '
+                             f'got {tolerance!r}')
+        object.__setattr__(self, 'moving_away_tolerance_cm', float(tolerance))
 
     @property
     def ball_distances(self):
@@ -81,14 +98,20 @@ BREAKDOWN_TERMS = ('wall_bonus', 'pursuit_reward', 'speed_match', 'wall_penalty'
                    'moving_away_penalty', 'final_distance')
 
 
+BEHAVIOUR_FIGURES = ('wall_contacts', 'wall_share', 'mean_distance', 'near_share',
+                     'speed_share')
+
+
 class EpisodeScore(NamedTuple):
-    """The fitness of one episode, its Algorithm 1 terms, and what the test report shows."""
+    """The fitness of one episode, its Algorithm 1 terms, and the behaviour figures."""
 
     fitness: float
     breakdown: dict  # term -> contribution (penalties negative); they sum to `fitness`
     wall_contacts: int  # steps with a robot-wall contact
     mean_distance: float  # m, mean distance to the ball over steps 1..N
-    near_share: float  # share of steps 1..N within 10 cm of the ball
+    near_share: float  # share of steps 1..N within Db1 (10 cm) of the ball
+    wall_share: float = 0.0  # share of steps 1..N within Dw2 (15 cm) of a wall
+    speed_share: float = 0.0  # share of steps 1..N at the speed level the distance asks for
 
 
 def state_matrix(states):
@@ -120,17 +143,20 @@ def score_episode(states, config, half_length, half_width):
                        config.speed_levels[3])
     speed_match = np.abs(matrix[steps, _CMD] - wanted) <= SPEED_TOLERANCE
 
+    very_near_wall = wall_distance < dw2
+    moving_away = np.diff(distance) > cm_to_m(config.moving_away_tolerance_cm)
     breakdown = {
         'wall_bonus': fa1 * float(np.count_nonzero(near_wall & facing_away)),
         'pursuit_reward': float(np.sum(pursuit_counted)),
         'speed_match': fa2 * float(np.count_nonzero(speed_match)),
-        'wall_penalty': -fa3 * float(np.count_nonzero(wall_distance < dw2)),
-        'moving_away_penalty': -fa4 * float(np.count_nonzero(np.diff(distance) > 0.0)),
+        'wall_penalty': -fa3 * float(np.count_nonzero(very_near_wall)),
+        'moving_away_penalty': -fa4 * float(np.count_nonzero(moving_away)),
         'final_distance': fa5 - fa6 * float(distance[-1]) / CM,
     }
     total = math.fsum(breakdown[term] for term in BREAKDOWN_TERMS)
     return EpisodeScore(total, breakdown, int(np.count_nonzero(matrix[steps, _CONTACT])),
-                        float(np.mean(d)), float(np.mean(d < 0.10)))
+                        float(np.mean(d)), float(np.mean(d < db1)),
+                        float(np.mean(very_near_wall)), float(np.mean(speed_match)))
 
 
 def mean_score(scores):
@@ -140,4 +166,6 @@ def mean_score(scores):
     return EpisodeScore(math.fsum(s.fitness for s in scores) / count, breakdown,
                         sum(s.wall_contacts for s in scores),
                         math.fsum(s.mean_distance for s in scores) / count,
-                        math.fsum(s.near_share for s in scores) / count)
+                        math.fsum(s.near_share for s in scores) / count,
+                        math.fsum(s.wall_share for s in scores) / count,
+                        math.fsum(s.speed_share for s in scores) / count)

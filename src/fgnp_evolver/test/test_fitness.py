@@ -88,6 +88,36 @@ def test_moving_away_from_the_ball_is_penalised_each_step_it_happens():
     assert score(states).breakdown['moving_away_penalty'] == -2 * 15.0
 
 
+def test_solver_jitter_is_not_moving_away_unless_the_literal_reading_is_asked_for():
+    # A stalled robot: the distance grows by 1 micrometre a step, then by 1 mm once.
+    xs = [0.0, -1e-6, -2e-6, -3e-6, -1.003e-3]
+    states = [state((x, 0.0, 0.0), (0.5, 0.0)) for x in xs]
+    assert score(states).breakdown['moving_away_penalty'] == -1 * 15.0
+    literal = FitnessConfig(moving_away_tolerance_cm=0.0)
+    assert score(states, literal).breakdown['moving_away_penalty'] == -4 * 15.0
+    coarse = FitnessConfig(moving_away_tolerance_cm=0.2)
+    assert score(states, coarse).breakdown['moving_away_penalty'] == 0.0
+
+
+def test_behaviour_figures_on_a_hand_made_episode():
+    # Steps 1..4: near the ball at S1, then far at S4, two steps within 15 cm of the north
+    # wall (y = 0.65), one contact.
+    states = [state((0.0, 0.0, 0.0), (0.3, 0.0)),
+              state((0.0, 0.0, 0.0), (0.05, 0.0), speed=0.5),
+              state((0.0, 0.55, 0.0), (0.08, 0.55), speed=1.0, contact=True),
+              state((0.0, 0.52, 0.0), (0.6, 0.52), speed=2.0),
+              state((0.0, 0.0, 0.0), (0.7, 0.0), speed=1.0)]
+    result = score(states)
+    assert result.wall_contacts == 1
+    assert result.wall_share == pytest.approx(2 / 4)
+    assert result.near_share == pytest.approx(2 / 4)
+    assert result.speed_share == pytest.approx(2 / 4)  # S1 at 5 cm, S4 at 60 cm
+    assert result.mean_distance == pytest.approx((0.05 + 0.08 + 0.6 + 0.7) / 4)
+    mean = mean_score([result, score(states[:2])])
+    assert mean.wall_share == pytest.approx((0.5 + 0.0) / 2)
+    assert mean.speed_share == pytest.approx((0.5 + 1.0) / 2)
+
+
 def test_final_term_uses_the_last_distance_in_cm():
     states = [state(ball=(0.5, 0.0)), state(ball=(0.2, 0.0))]
     assert score(states).breakdown['final_distance'] == pytest.approx(500 - 10 * 20)
@@ -126,6 +156,8 @@ def test_thresholds_come_from_the_config():
     ({'adjustments': (1, 2, 3, 4, 5, float('nan'))}, 'adjustments'),
     ({'ball_distances_cm': (50, 20, 10)}, 'increase'),
     ({'pursuit_every_step': 'yes'}, 'true or false'),
+    ({'moving_away_tolerance_cm': -1.0}, 'moving_away_tolerance_cm'),
+    ({'moving_away_tolerance_cm': float('nan')}, 'moving_away_tolerance_cm'),
 ])
 def test_bad_configs_are_refused(values, words):
     with pytest.raises(ValueError, match=words):
