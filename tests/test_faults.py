@@ -77,12 +77,15 @@ def best_of(directory):
 
 
 def test_an_evolver_killed_at_random_moments_resumes_to_the_same_result(tmp_path):
-    whole = evolve(*RUN, '--out', str(tmp_path / 'whole'), cwd=tmp_path)
+    # Validation selection included, at a size that keeps generations about a second long.
+    (tmp_path / 'small.yaml').write_text('validation: {top: 3, episodes: 2}\n')
+    args = RUN + ['--episodes', '1', '--config', str(tmp_path / 'small.yaml')]
+    whole = evolve(*args, '--out', str(tmp_path / 'whole'), cwd=tmp_path)
     assert whole.wait(timeout=600) == 0, whole.stderr.read()
     rng = random.Random(3)
     run = tmp_path / 'killed'
     kills = 0
-    child = evolve(*RUN, '--out', str(run), cwd=tmp_path)
+    child = evolve(*args, '--out', str(run), cwd=tmp_path)
     # The first kill comes soon after the first checkpoint, so that there is always one
     # however fast the machine; the later ones at random moments.
     wait_for(lambda: (run / 'checkpoint.json').is_file() or child.poll() is not None,
@@ -101,7 +104,7 @@ def test_an_evolver_killed_at_random_moments_resumes_to_the_same_result(tmp_path
                 load_checkpoint(run)  # never corrupt
                 child = evolve('--resume', str(run), cwd=tmp_path)
             else:
-                child = evolve(*RUN, '--out', str(run), '--force', cwd=tmp_path)
+                child = evolve(*args, '--out', str(run), '--force', cwd=tmp_path)
             continue
         assert code == 0, child.stderr.read()
         break

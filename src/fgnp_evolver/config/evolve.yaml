@@ -3,7 +3,7 @@
 seed: 0                      # the run seed: every random draw of the run derives from it
 generations: 50              # at least 50 in the paper
 population: 200              # 3 elites + 77 mutants + 120 crossover children
-episodes: 1                  # episodes per individual per generation (common to all)
+episodes: 3                  # episodes per individual per generation (common to all)
 steps: 1000                  # control steps per episode (1/60 s each)
 
 selection:
@@ -37,8 +37,13 @@ fitness:                     # Algorithm 1, in the paper's units
   wall_distances_cm: [20, 15]               # Dw1, Dw2, cm
   adjustments: [20, 6, 50, 15, 500, 10]     # Fa1..Fa6
   pursuit_every_step: false  # true: the pursuit reward counts at every step
+  moving_away_tolerance_cm: 0.01  # "moves away": the distance grew by more than this (cm)
 
-test:                        # after the run: the top elites on held-out episodes
+validation:                  # picks best.json: fixed episodes of their own seed stream
+  top: 10                    # every generation, the top 10 by training fitness play them
+  episodes: 10               # best.json: the best validation mean of the run
+
+test:                        # after the run: best.json and the top elites, held-out episodes
   elites: 5
   episodes: 10
   learn: true                # the controller's test mode: epsilon-greedy, online learning

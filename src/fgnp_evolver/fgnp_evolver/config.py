@@ -53,7 +53,11 @@ SCHEMA = {
             'ball_distances_cm': _numbers(3, 0),
             'wall_distances_cm': _numbers(2, 0),
             'adjustments': _numbers(6),
-            'pursuit_every_step': {'type': 'boolean'}}},
+            'pursuit_every_step': {'type': 'boolean'},
+            'moving_away_tolerance_cm': dict(_NUM, minimum=0, maximum=100)}},
+        'validation': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'top': dict(_INT, minimum=0, maximum=100000),
+            'episodes': dict(_INT, minimum=0, maximum=100000)}},
         'test': {'type': 'object', 'additionalProperties': False, 'properties': {
             'elites': dict(_INT, minimum=0, maximum=1000),
             'episodes': dict(_INT, minimum=0, maximum=100000),

@@ -133,13 +133,15 @@ def main(argv=None):
         if rows:
             table = write_test_report(out, rows)
             episodes = rows[0]['test_episodes']
-            print(f'\nHeld-out test of the top {len(rows)} elites ({episodes} episodes each):'
+            print(f'\nHeld-out test of best.json and the top {len(rows) - 1} elites ({episodes} '
+                  'episodes each):'
                   f'\n{table}')
         best = best_genome(config, state)
         if args.record_best:
             record_best(config, best, args.record_best)
         path = os.path.join(out, 'best.json')
-        print(f"\nbest.json: {path} (fitness {best['provenance']['fitness']:.1f}, "
+        print(f"\nbest.json: {path} (training fitness {best['provenance']['fitness']:.1f}, "
+              f"validation {best['provenance']['validation_fitness']:.1f}, "
               f"generation {best['provenance']['generation']})")
         print('run it:  ros2 run fgnp_sim sim --ros-args -p mode:=lockstep &  '
               f'ros2 run fgnp_controller run --genome {path}')

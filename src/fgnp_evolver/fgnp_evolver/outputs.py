@@ -5,9 +5,11 @@ A run directory and the reporters that fill it.
 file               content
 =================  ====================================================================
 config.yaml        the resolved config of the run
-best.json          the best genome found, loadable by the controller as it is; its
-                   `provenance` has fitness, breakdown, seed, config hash and generation
-history.csv        per generation: best, mean and std fitness, best so far, evaluations,
+best.json          the genome with the best validation mean, loadable by the controller as
+                   it is; its `provenance` has training and validation fitness, breakdown,
+                   seed, config hash and generation
+history.csv        per generation: best, mean and std training fitness, best so far, the
+                   generation's best validation mean and the best so far, evaluations,
                    wall-clock
 elites/            the top 5 of the last generation, elite_1.json (best) .. elite_5.json
 checkpoint.json    everything --resume needs; rewritten atomically after every generation
@@ -28,12 +30,13 @@ from fgnp_controller.jsonio import JsonError, read_json, write_json_atomic, writ
 import yaml
 
 from .config import config_hash, ConfigError, validate
-from .run import EvolutionState, Reporter
+from .run import EvolutionState, Reporter, validation_episodes
 
 CHECKPOINT_FORMAT = 'fgnp-checkpoint'
 CHECKPOINT_VERSION = 1
 HISTORY_FIELDS = ('generation', 'best_fitness', 'mean_fitness', 'std_fitness',
-                  'best_ever_fitness', 'evaluations', 'elapsed_s')
+                  'best_ever_fitness', 'validation_fitness', 'best_validation_fitness',
+                  'evaluations', 'elapsed_s')
 
 
 class RunDirectoryError(RuntimeError):
@@ -83,6 +86,8 @@ def best_genome(config, state):
     best = dict(state.best['genome'])
     best['provenance'] = {
         'fitness': state.best['fitness'], 'breakdown': state.best['breakdown'],
+        'validation_fitness': state.best.get('validation', state.best['fitness']),
+        'validation_episodes': len(validation_episodes(config)),
         'generation': state.best['generation'], 'seed': config['seed'],
         'config_hash': config_hash(config), 'wall_contacts': state.best['wall_contacts'],
         'episodes': config['episodes'], 'steps': config['steps'],
@@ -96,7 +101,7 @@ def history_csv(history):
     writer = csv.DictWriter(buffer, fieldnames=HISTORY_FIELDS, lineterminator='\n')
     writer.writeheader()
     for row in history:
-        writer.writerow({k: row[k] for k in HISTORY_FIELDS})
+        writer.writerow({k: row.get(k, '') for k in HISTORY_FIELDS})
     return buffer.getvalue()
 
 
@@ -167,17 +172,25 @@ class ProgressReporter(Reporter):
 def write_test_report(directory, rows):
     """Write test_report.json and test_report.md; return the Markdown table."""
     write_json_atomic(os.path.join(directory, 'test_report.json'), {'elites': rows})
-    lines = ['| elite | training fitness | test fitness | wall contacts | mean distance (m) '
-             '| steps within 10 cm |', '| ---: | ---: | ---: | ---: | ---: | ---: |']
+    lines = ['| individual | training fitness | validation fitness | test fitness '
+             '| wall contacts | steps within 15 cm of a wall | mean distance (m) '
+             '| steps within 10 cm | speed matched |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |']
     for row in rows:
-        lines.append(f"| {row['rank']} | {row['training_fitness']:.1f} | {row['fitness']:.1f} "
-                     f"| {row['wall_contacts']} | {row['mean_distance']:.3f} "
-                     f"| {100 * row['near_share']:.1f} % |")
+        name = 'best.json' if row['rank'] == 'best' else f"elite {row['rank']}"
+        validation = row.get('validation_fitness')
+        validation = '-' if validation is None else f'{validation:.1f}'
+        lines.append(f"| {name} | {row['training_fitness']:.1f} | {validation} "
+                     f"| {row['fitness']:.1f} | {row['wall_contacts']} "
+                     f"| {100 * row.get('wall_share', 0.0):.1f} % "
+                     f"| {row['mean_distance']:.3f} | {100 * row['near_share']:.1f} % "
+                     f"| {100 * row.get('speed_share', 0.0):.1f} % |")
     episodes = rows[0]['test_episodes'] if rows else 0
     table = '\n'.join(lines)
-    text = (f'# Held-out test of the top elites\n\n{episodes} held-out episodes each (seeds '
-            'never used in training), controller test mode (epsilon-greedy, online '
-            f'learning). Fitness is the mean per episode; wall contacts are summed.\n\n'
+    text = (f'# Held-out test of best.json and the top elites\n\n{episodes} held-out episodes '
+            'each (seeds never used in training or validation), controller test mode '
+            '(epsilon-greedy, online learning). Fitness and the shares are means per '
+            f'episode; wall contacts are summed.\n\n'
             f'{table}\n')
     write_text_atomic(os.path.join(directory, 'test_report.md'), text)
     return table

@@ -2,10 +2,18 @@
 The evolution loop (Algorithm 2) over an explicit state, with side effects in reporters.
 
 A generation g: play every individual on the generation's common episodes, hill-climb the top
-elites every `every` generations and on stagnation, record, breed generation g + 1 (elites,
-mutants, crossover children), write the checkpoint. The checkpoint after generation g holds
-the bred population of generation g + 1 and the GA generator's state, so `--resume` starts
-with generation g + 1 and ends exactly where an uninterrupted run ends.
+elites every `every` generations and on stagnation, score the top `validation.top` on the
+fixed validation episodes, record, breed generation g + 1 (elites, mutants, crossover
+children), write the checkpoint.
+
+`best.json` is the individual with the best validation mean of the whole run, not the best
+single training score: with few training episodes per individual, the best training score
+of 10,000 individuals is mostly a lucky episode. The validation episodes are the same every
+generation and come from a seed stream of their own, apart from training and test.
+
+The checkpoint after generation g holds the bred population of generation g + 1 and the GA
+generator's state, so `--resume` starts with generation g + 1 and ends exactly where an
+uninterrupted run ends.
 """
 
 from dataclasses import asdict, dataclass, field
@@ -15,7 +23,8 @@ from fgnp_controller import genome as genomes
 import numpy as np
 
 from . import ga
-from .evaluation import episodes_for, EvaluationSettings, GA_STREAM, TEST_STREAM, TRAIN_STREAM
+from .evaluation import (episodes_for, EvaluationSettings, GA_STREAM, TEST_STREAM, TRAIN_STREAM,
+                         VALIDATION_STREAM)
 from .fitness import FitnessConfig
 
 ELITES_KEPT = 5  # elite genome files written after every generation
@@ -28,7 +37,7 @@ class EvolutionState:
     generation: int  # the next generation to evaluate
     population: list
     rng_state: dict
-    best: dict = None  # {'genome', 'fitness', 'breakdown', 'generation'}
+    best: dict = None  # {'genome', 'fitness', 'breakdown', 'generation', 'validation'}
     history: list = field(default_factory=list)
     evaluations: int = 0
     stagnant: int = 0
@@ -43,8 +52,9 @@ class EvolutionState:
 def score_dict(score):
     """Return an EpisodeScore as plain data."""
     return {'fitness': score.fitness, 'breakdown': dict(score.breakdown),
-            'wall_contacts': score.wall_contacts, 'mean_distance': score.mean_distance,
-            'near_share': score.near_share}
+            'wall_contacts': score.wall_contacts, 'wall_share': score.wall_share,
+            'mean_distance': score.mean_distance, 'near_share': score.near_share,
+            'speed_share': score.speed_share}
 
 
 def settings_from_config(config, test=False):
@@ -88,9 +98,20 @@ class Reporter:
         """Close after the last generation."""
 
 
+def validation_episodes(config):
+    """Return the run's validation episodes (the same every generation), maybe none."""
+    validation = config.get('validation', {})
+    if not validation.get('top', 0) or not validation.get('episodes', 0):
+        return []
+    return episodes_for(config['seed'], VALIDATION_STREAM, 0, validation['episodes'],
+                        config['steps'])
+
+
 def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
     """Run (or continue) an evolution to `config['generations']`; return the final state."""
     state = state or initial_state(config)
+    validation = validation_episodes(config)
+    validation_top = config.get('validation', {}).get('top', 0) if validation else 0
     rng = np.random.default_rng()
     rng.bit_generator.state = state.rng_state
     settings = settings_from_config(config)
@@ -119,15 +140,33 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         fitnesses = [s.fitness for s in scores]
         order = ga.ranking(fitnesses)
         top = scores[order[0]]
-        if state.best is None or top.fitness > state.best['fitness']:
-            state.best = {'genome': population[order[0]], 'generation': g, **score_dict(top)}
+        if validation:
+            # The top by training fitness, scored on the validation episodes; the best of
+            # them (the earlier rank on a tie) competes with the best so far.
+            candidates = order[:validation_top]
+            checked = evaluator.evaluate([population[i] for i in candidates], validation,
+                                         settings)
+            state.evaluations += len(candidates) * len(validation)
+            pick = max(range(len(candidates)), key=lambda k: (checked[k].fitness, -k))
+            chosen, chosen_validation = candidates[pick], checked[pick].fitness
+        else:
+            chosen, chosen_validation = order[0], top.fitness
+        best_validation = state.best.get('validation', state.best['fitness']) \
+            if state.best else None
+        if state.best is None or chosen_validation > best_validation:
+            state.best = {'genome': population[chosen], 'generation': g,
+                          'validation': chosen_validation, **score_dict(scores[chosen])}
             state.stagnant = 0
         else:
             state.stagnant += 1
         elapsed = state.elapsed + clock() - started
         row = {'generation': g, 'best_fitness': top.fitness,
                'mean_fitness': float(np.mean(fitnesses)), 'std_fitness': float(np.std(fitnesses)),
-               'best_ever_fitness': state.best['fitness'], 'evaluations': state.evaluations,
+               'best_ever_fitness': max(top.fitness, state.history[-1]['best_ever_fitness'])
+               if state.history else top.fitness,
+               'validation_fitness': chosen_validation,
+               'best_validation_fitness': state.best.get('validation', state.best['fitness']),
+               'evaluations': state.evaluations,
                'elapsed_s': round(elapsed, 3)}
         state.history.append(row)
         keep = max(ELITES_KEPT, config.get('test', {}).get('elites', 0))
@@ -148,20 +187,23 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
 
 def held_out_test(config, state, evaluator):
     """
-    Play the top elites on held-out episodes in the controller's test mode.
+    Play `best.json` and the last generation's top elites on held-out episodes (test mode).
 
-    Returns a list of rows: rank, training fitness, and the test fitness, wall contacts, mean
-    distance to the ball and share of steps within 10 cm.
+    Returns a list of rows: rank ('best' for best.json, then 1..K), training and validation
+    fitness, and the test fitness with the behaviour figures (wall contacts, share of steps
+    within 15 cm of a wall, mean distance to the ball, share within 10 cm, speed matched).
     """
     test = config.get('test', {})
     count = test.get('elites', 5)
     episodes_count = test.get('episodes', 10)
     elites = state.elites[:count]
-    if not elites or not episodes_count:
+    if not episodes_count or state.best is None:
         return []
     episodes = episodes_for(config['seed'], TEST_STREAM, 0, episodes_count, config['steps'])
-    scores = evaluator.evaluate([e['genome'] for e in elites], episodes,
+    tested = [('best', state.best)] + list(enumerate(elites, start=1))
+    scores = evaluator.evaluate([entry['genome'] for _, entry in tested], episodes,
                                 settings_from_config(config, test=True))
-    return [{'rank': rank, 'training_fitness': elite['fitness'],
+    return [{'rank': rank, 'training_fitness': entry['fitness'],
+             'validation_fitness': entry.get('validation'),
              'test_episodes': episodes_count, **score_dict(score)}
-            for rank, (elite, score) in enumerate(zip(elites, scores), start=1)]
+            for (rank, entry), score in zip(tested, scores)]

@@ -80,8 +80,12 @@ def test_the_run_directory_holds_every_file(tmp_path):
     rows = list(csv.DictReader((tmp_path / 'history.csv').open()))
     assert [int(r['generation']) for r in rows] == [0, 1, 2, 3]
     assert set(rows[0]) == {'generation', 'best_fitness', 'mean_fitness', 'std_fitness',
-                            'best_ever_fitness', 'evaluations', 'elapsed_s'}
-    assert float(rows[-1]['best_ever_fitness']) == pytest.approx(state.best['fitness'])
+                            'best_ever_fitness', 'validation_fitness',
+                            'best_validation_fitness', 'evaluations', 'elapsed_s'}
+    assert float(rows[-1]['best_validation_fitness']) == pytest.approx(
+        best['provenance']['validation_fitness'])
+    assert float(rows[-1]['best_ever_fitness']) == pytest.approx(
+        max(float(r['best_fitness']) for r in rows))
     elites = sorted(os.listdir(tmp_path / 'elites'))
     assert elites == [f'elite_{k}.json' for k in range(1, 6)]
     fitnesses = [genomes.load(tmp_path / 'elites' / name)['provenance']['fitness']
@@ -95,16 +99,51 @@ def test_held_out_elites_are_tested_on_seeds_never_used_in_training(tmp_path):
     state = run(tmp_path, config)
     with LocalEvaluator(1) as evaluator:
         rows = held_out_test(config, state, evaluator)
-    assert [r['rank'] for r in rows] == [1, 2, 3]
+    assert [r['rank'] for r in rows] == ['best', 1, 2, 3]
+    assert rows[0]['validation_fitness'] == state.best['validation']
     for row in rows:
         assert set(row) >= {'fitness', 'wall_contacts', 'mean_distance', 'near_share',
-                            'training_fitness'}
-        assert 0.0 <= row['near_share'] <= 1.0
-    from fgnp_evolver.evaluation import episodes_for, TEST_STREAM, TRAIN_STREAM
+                            'wall_share', 'speed_share', 'training_fitness'}
+        for share in ('near_share', 'wall_share', 'speed_share'):
+            assert 0.0 <= row[share] <= 1.0
+    from fgnp_evolver.evaluation import (episodes_for, TEST_STREAM, TRAIN_STREAM,
+                                         VALIDATION_STREAM)
     test_seeds = {e.world_seed for e in episodes_for(11, TEST_STREAM, 0, 2, 60)}
+    validation_seeds = {e.world_seed for e in episodes_for(11, VALIDATION_STREAM, 0, 10, 60)}
     train_seeds = {e.world_seed for g in range(4)
                    for e in episodes_for(11, TRAIN_STREAM, g, 2, 60)}
     assert not test_seeds & train_seeds
+    assert not validation_seeds & (train_seeds | test_seeds)
+
+
+def test_best_json_is_the_best_validation_mean(tmp_path):
+    from fgnp_evolver.evaluation import evaluate_genome
+    from fgnp_evolver.run import settings_from_config, validation_episodes
+    config = small_config(validation={'top': 3, 'episodes': 3})
+    state = run(tmp_path, config)
+    episodes = validation_episodes(config)
+    assert len(episodes) == 3
+    settings = settings_from_config(config)
+    # The recorded validation score is the genome's mean on the validation episodes.
+    assert evaluate_genome(state.best['genome'], episodes, settings).fitness == \
+        pytest.approx(state.best['validation'])
+    # Each generation's top candidates were checked: none of the last generation's top 3
+    # scores better on validation than best.json.
+    last_top = [evaluate_genome(e['genome'], episodes, settings).fitness
+                for e in state.elites[:3]]
+    assert state.best['validation'] >= max(last_top) - 1e-9
+    history = [row['validation_fitness'] for row in state.history]
+    assert state.best['validation'] == pytest.approx(max(history))
+    assert state.history[-1]['best_validation_fitness'] == pytest.approx(max(history))
+    # Validation episodes count in the budget: 10 x 2 training + 3 x 3 per generation.
+    assert state.history[0]['evaluations'] == 10 * 2 + 3 * 3
+
+
+def test_without_validation_best_json_is_the_best_training_score(tmp_path):
+    config = small_config(validation={'top': 0, 'episodes': 0})
+    state = run(tmp_path, config)
+    assert state.best['fitness'] == max(row['best_fitness'] for row in state.history)
+    assert state.best['validation'] == state.best['fitness']
 
 
 @pytest.mark.parametrize('change, words', [
@@ -182,7 +221,8 @@ def test_the_command_runs_and_refuses_to_overwrite(tmp_path):
                  'test_report.md', 'config.yaml'):
         assert (tmp_path / 'run' / name).is_file(), name
     report = json.loads((tmp_path / 'run' / 'test_report.json').read_text())
-    assert len(report['elites']) == 5
+    assert [row['rank'] for row in report['elites']] == ['best', 1, 2, 3, 4, 5]
+    assert 'validation' in result.stdout and '| best.json |' in result.stdout
     again = evolve_command(*args, cwd=tmp_path)
     assert again.returncode == 2 and '--force' in again.stderr
     resumed = evolve_command('--resume', str(tmp_path / 'run'), '--generations', '3',

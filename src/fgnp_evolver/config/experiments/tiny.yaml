@@ -6,6 +6,8 @@ evolve:
   population: 8
   steps: 60
   hill_climbing: {top: 1, every: 2, stagnation: 0, budget: 2}
+  episodes: 1
+  validation: {top: 2, episodes: 2}
   test: {elites: 2, episodes: 1}
   workers: 2
 held_out:

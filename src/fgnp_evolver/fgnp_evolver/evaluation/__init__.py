@@ -18,7 +18,7 @@ import numpy as np
 
 from ..fitness import FitnessConfig, mean_score, score_episode
 
-TRAIN_STREAM, TEST_STREAM, GA_STREAM = 1, 2, 3
+TRAIN_STREAM, TEST_STREAM, GA_STREAM, VALIDATION_STREAM = 1, 2, 3, 4
 
 
 class Episode(NamedTuple):
@@ -34,8 +34,9 @@ def episodes_for(run_seed, stream, index, count, steps):
     Return `count` episodes of a stream (training generation, or held-out test).
 
     Seeds come from SeedSequence(run_seed, spawn_key=(stream, index)): the training episodes of
-    generation g are (TRAIN_STREAM, g), the held-out test episodes (TEST_STREAM, 0), so they
-    never share a seed sequence.
+    generation g are (TRAIN_STREAM, g), the validation episodes that pick `best.json`
+    (VALIDATION_STREAM, 0), the held-out test episodes (TEST_STREAM, 0), so no two of them
+    share a seed sequence.
     """
     words = np.random.SeedSequence(run_seed, spawn_key=(stream, index)).generate_state(
         2 * count, dtype=np.uint64).tolist()
