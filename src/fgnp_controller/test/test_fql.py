@@ -80,17 +80,38 @@ def test_bad_models_are_refused(document, words):
         FuzzyQModel.from_dict(document)
 
 
-def test_training_learns_to_face_the_ball():
-    untrained = train(episodes=1, steps=1, seed=0)
-    untrained.q[:] = 0.0
-    untrained = FuzzyQModel(untrained.centers, untrained.actions)
-    trained = train(episodes=200, steps=300, seed=0, learning_rate=0.05)
+@pytest.fixture(scope='module')
+def shipped_settings_model():
+    # The shipped model's recipe (models/pursuit_default.json), trained afresh.
+    return train(episodes=1000, steps=300, seed=0)
+
+
+@pytest.mark.parametrize('speed', [0.5, 1.0, 1.5, 2.0])
+def test_training_learns_to_face_the_ball_at_every_speed_level(shipped_settings_model, speed):
+    untrained = FuzzyQModel(shipped_settings_model.centers, shipped_settings_model.actions)
     held_out = range(10**6, 10**6 + 10)
-    before = mean_abs_angle(untrained, held_out)
-    after = mean_abs_angle(trained, held_out)
-    assert before > math.radians(60)
-    assert after < 0.5 * before
-    assert trained.training['seed'] == 0 and trained.training['episodes'] == 200
+    before = mean_abs_angle(untrained, held_out, speed=speed)
+    after = mean_abs_angle(shipped_settings_model, held_out, speed=speed)
+    assert before > math.radians(85)  # untrained: all q equal, it spins at -90 degrees
+    # Above S1 even an ideal pursuit law (steer = angle to the ball) averages 55 to 75
+    # degrees here: within its grip the robot cannot turn tightly enough to keep facing a
+    # ball it has just hit, so it circles it. The bar is clearly better than untrained.
+    assert after < before - math.radians(10)
+    if speed == 0.5:
+        assert after < math.radians(25)
+
+
+def test_greedy_steering_with_the_ball_dead_ahead_is_straight(shipped_settings_model):
+    assert abs(shipped_settings_model.greedy(0.0)) <= math.radians(5)
+    # and it turns towards a ball on either side
+    assert shipped_settings_model.greedy(math.radians(60)) > 0.0
+    assert shipped_settings_model.greedy(math.radians(-60)) < 0.0
+
+
+def test_the_training_settings_are_recorded(shipped_settings_model):
+    training = shipped_settings_model.training
+    assert training['speeds'] == [0.5, 1.0, 1.5, 2.0] and training['seed'] == 0
+    assert training['episodes'] == 1000 and training['hold'] == 6
 
 
 def test_training_is_seeded():
