@@ -179,23 +179,28 @@ class SimNode(Node):
     # -- reset -----------------------------------------------------------------------------
 
     def _on_reset(self, request, response):
+        # A world with changed parameters is built aside and replaces the running one only
+        # when its reset succeeds: a refused reset leaves the node exactly as it was.
+        world = self.world
         if self.world_config_dirty:
-            self.world = World(WorldConfig.from_mapping(self.settings))
-            self.period_ns = round(self.world.config.control_period * 1e9)
-            self.world_config_dirty = False
-            self._apply_mode(self.settings['mode'])
+            try:
+                world = World(WorldConfig.from_mapping(self.settings))
+            except ValueError as error:
+                return self._refuse(response, str(error))
         poses = {}
         if request.use_poses:
             poses = {'robot': Pose(request.robot.x, request.robot.y, request.robot.theta),
                      'ball': Pose(request.ball.x, request.ball.y)}
         try:
-            state = self.world.reset(seed=request.seed, episode=request.episode,
-                                     max_steps=request.max_steps, **poses)
+            state = world.reset(seed=request.seed, episode=request.episode,
+                                max_steps=request.max_steps, **poses)
         except ResetError as error:
-            response.success = False
-            response.message = str(error)
-            self.get_logger().warning(f'reset refused: {error}')
-            return response
+            return self._refuse(response, str(error))
+        if world is not self.world:
+            self.world = world
+            self.period_ns = round(world.config.control_period * 1e9)
+            self.world_config_dirty = False
+            self._apply_mode(self.settings['mode'])
         self.latest_command = (0.0, 0.0)
         self.last_command_ns = None
         self._publish(state)
@@ -203,6 +208,12 @@ class SimNode(Node):
         response.message = f'episode {request.episode} started'
         response.state = fill_world_state(WorldState(), state, self.clock_ns)
         response.state.header.frame_id = FRAME_ID
+        return response
+
+    def _refuse(self, response, reason):
+        response.success = False
+        response.message = reason
+        self.get_logger().warning(f'reset refused: {reason}')
         return response
 
 

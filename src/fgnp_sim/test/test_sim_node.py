@@ -173,6 +173,26 @@ def test_bad_poses_are_refused_and_the_node_keeps_serving(lockstep):
     assert len(lockstep.drive_lockstep(13, [(0.3, 0.0)] * 3)) == 4
 
 
+def test_a_refused_reset_after_a_world_change_leaves_the_node_as_it_was(lockstep):
+    assert lockstep.reset(episode=20, seed=5).success
+    client = AsyncParameterClient(lockstep.node, '/t_lock/sim')
+    lockstep.wait_for(lambda: client.services_are_ready(), 'parameter services')
+    # An in-range world change is pending; the reset that would apply it is refused.
+    future = client.set_parameters([Parameter('start_separation', value=0.5)])
+    lockstep.wait_for(future.done, 'set_parameters')
+    assert future.result().results[0].successful
+    bad = lockstep.reset(episode=21, use_poses=True, robot=Pose2D(x=5.0), ball=Pose2D(x=0.3))
+    assert not bad.success and 'not inside the field' in bad.message
+    # The running episode goes on, then a good reset applies the change.
+    states = lockstep.drive_lockstep(20, [(0.3, 0.0)] * 2)
+    assert [s.step for s in states] == [0, 1, 2]
+    good = lockstep.reset(episode=22, seed=6)
+    assert good.success
+    state = good.state
+    assert math.hypot(state.ball.x - state.robot.x, state.ball.y - state.robot.y) >= 0.5
+    assert len(lockstep.drive_lockstep(22, [(0.3, 0.0)])) == 2
+
+
 def test_nan_and_huge_commands_keep_the_state_finite(lockstep):
     assert lockstep.reset(episode=14, seed=4).success
     commands = [(float('nan'), 0.0), (float('inf'), -float('inf')), (1e308, 1e308)] * 3
