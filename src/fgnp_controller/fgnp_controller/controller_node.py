@@ -171,7 +171,13 @@ class ControllerNode(Node):
     def _save_model(self):
         path = self.settings['save_model']
         if path and self.program is not None and self.program.learn_online:
-            self.program.model.save(path)
+            try:
+                self.program.model.save(path)
+            except OSError as error:
+                # The node keeps serving; the next episode's end tries again.
+                self.get_logger().error(f'cannot save the Fuzzy-RL model to {path}: '
+                                        f'{error.strerror or error}')
+                return
             self.get_logger().info(f'saved the learned Fuzzy-RL model to {path}')
 
 

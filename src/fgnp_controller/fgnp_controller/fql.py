@@ -25,6 +25,16 @@ FORMAT = 'fgnp-fuzzy-rl'
 VERSION = 1
 
 
+MAX_MAGNITUDE = 1e12  # no angle, rate or q-value of a working model comes near this
+
+
+def _finite_float(value):
+    try:
+        return math.isfinite(float(value)) and abs(float(value)) <= MAX_MAGNITUDE
+    except OverflowError:
+        return False
+
+
 class ModelError(ValueError):
     """A Fuzzy-RL model document that is not valid."""
 
@@ -62,9 +72,13 @@ class FuzzyQModel:
         values = (*self.centers, *self.actions, learning_rate, discount)
         if not all(math.isfinite(v) for v in values) or not np.all(np.isfinite(self.q)):
             raise ModelError('every number of a Fuzzy-RL model must be finite')
+        if not (0.0 <= learning_rate <= 1.0 and 0.0 <= discount <= 1.0):
+            raise ModelError('learning_rate and discount must be in [0, 1], got '
+                             f'{learning_rate} and {discount}')
         self.learning_rate = float(learning_rate)
         self.discount = float(discount)
         self.training = dict(training or {})
+        self.skipped_updates = 0  # updates refused because they left the finite range
         self._refresh_greedy()
 
     def _refresh_greedy(self):
@@ -122,8 +136,15 @@ class FuzzyQModel:
         q = self.q
         predicted = sum(d * q[r, a] for r, d, a in zip(*firing))
         delta = reward + self.discount * self.value(next_x) - predicted
-        for rule, degree, action in zip(*firing):
-            q[rule, action] += self.learning_rate * delta * degree
+        changes = [(rule, action, q[rule, action] + self.learning_rate * delta * degree)
+                   for rule, degree, action in zip(*firing)]
+        if not all(_finite_float(value) for _, _, value in changes):
+            # A model whose values run away (a learning rate or discount far too large)
+            # keeps its last finite values: the update is skipped and counted.
+            self.skipped_updates += 1
+            return float(delta)
+        for rule, action, value in changes:
+            q[rule, action] = value
         self._refresh_greedy()
         return float(delta)
 
@@ -156,11 +177,15 @@ class FuzzyQModel:
         numbers += [v for row in rows for v in row]
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in numbers):
             raise ModelError('a Fuzzy-RL model holds numbers only')
+        # An integer too large for a float would raise OverflowError deep in numpy.
+        if not all(_finite_float(v) for v in numbers):
+            raise ModelError('every number of a Fuzzy-RL model must be finite and within '
+                             f'+-{MAX_MAGNITUDE:g}')
         try:
             return cls(document['centers'], document['actions'], rows,
                        document.get('learning_rate', 0.1), document.get('discount', 0.9),
                        document.get('training'))
-        except (TypeError, ValueError) as error:
+        except (TypeError, ValueError, OverflowError) as error:
             raise ModelError(str(error)) from None
 
     def copy(self):

@@ -54,6 +54,16 @@ def test_update_on_a_hand_computed_example():
     assert np.array_equal(model.q[~changed], untouched[~changed])
 
 
+def test_learning_that_would_leave_the_finite_range_is_skipped():
+    model = FuzzyQModel([-1.0, 1.0], [0.0], [[1e11], [1e11]], learning_rate=1.0,
+                        discount=1.0)
+    for _ in range(20):
+        model.update(Firing((0, 1), (0.5, 0.5), (0, 0)), 0.0, reward=1e11)
+    assert np.all(np.isfinite(model.q)) and np.all(np.abs(model.q) <= 1e12)
+    assert model.skipped_updates > 0
+    FuzzyQModel.from_dict(model.to_dict())  # what it saves loads again
+
+
 def test_round_trip_and_copy(tmp_path):
     model = small_model()
     model.training = {'seed': 4}
@@ -74,6 +84,14 @@ def test_round_trip_and_copy(tmp_path):
       'q': [[0], [0]]}, 'numbers'),
     ({'format': 'other', 'version': 1}, 'format'),
     ([], 'object'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 1, 'centers': [0, 1], 'actions': [0],
+      'q': [[10 ** 400], [0]]}, 'finite'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 1, 'centers': [0, 10 ** 400], 'actions': [0],
+      'q': [[0], [0]]}, 'finite'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 1, 'centers': [0, 1], 'actions': [0],
+      'q': [[1e300], [0]]}, 'finite'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 1, 'centers': [0, 1], 'actions': [0],
+      'q': [[0], [0]], 'discount': 5.0}, 'discount'),
 ])
 def test_bad_models_are_refused(document, words):
     with pytest.raises(ModelError, match=words):
