@@ -2,14 +2,16 @@
 Strict JSON in, atomic JSON out.
 
 Reading never executes anything and accepts plain JSON only: no NaN or Infinity, a size
-limit and a nesting limit, so that a hostile document gets a clear error instead of a
-traceback. Writing goes to a temporary file in the same directory, then `os.replace`, so a
-reader (or a crash) never sees half a file.
+limit in bytes (counted as read, so a device or a pipe cannot feed it for ever) and a nesting
+limit, so that a hostile document gets a clear error instead of a traceback. Writing goes
+to a temporary file in the same directory, then `os.replace`, so a reader (or a crash) never
+sees half a file.
 """
 
 import json
 import math
 import os
+import stat
 import tempfile
 
 MAX_BYTES = 16 * 1024 * 1024
@@ -62,7 +64,8 @@ def parse_json(text):
             raise JsonError(f'not UTF-8 text: {error}') from None
     if not isinstance(text, str):
         raise JsonError('a JSON document must be text')
-    if len(text) > MAX_BYTES:
+    # The limit is on bytes: a character of UTF-8 takes up to four.
+    if len(text) > MAX_BYTES or len(text.encode('utf-8', 'surrogatepass')) > MAX_BYTES:
         raise JsonError(f'the document is larger than {MAX_BYTES} bytes')
     try:
         value = json.loads(text, parse_constant=_NonFinite)
@@ -71,6 +74,8 @@ def parse_json(text):
     except json.JSONDecodeError as error:
         raise JsonError(f'not valid JSON: {error.msg} at line {error.lineno} column '
                         f'{error.colno}') from None
+    except ValueError as error:  # an integer beyond Python's digit limit
+        raise JsonError(f'not acceptable JSON: {error}') from None
     try:
         check_plain(value)
     except RecursionError:
@@ -78,15 +83,29 @@ def parse_json(text):
     return value
 
 
+def read_limited(path, limit, error=JsonError):
+    """
+    Return the bytes of a regular file of at most `limit` bytes; raise `error` otherwise.
+
+    The limit is counted on what is read, not on the size the file reports (0 for a device
+    or a pipe); a file that is not regular (a device, a pipe, a directory) is refused, since
+    it may never end.
+    """
+    try:
+        with open(path, 'rb') as stream:
+            if not stat.S_ISREG(os.fstat(stream.fileno()).st_mode):
+                raise error(f'{path}: not a regular file')
+            data = stream.read(limit + 1)
+    except OSError as problem:
+        raise error(f'cannot read {path}: {problem.strerror or problem}') from None
+    if len(data) > limit:
+        raise error(f'{path}: larger than {limit} bytes')
+    return data
+
+
 def read_json(path):
     """Read and strictly parse a JSON file; raise JsonError (also for I/O problems)."""
-    try:
-        if os.path.getsize(path) > MAX_BYTES:
-            raise JsonError(f'{path}: larger than {MAX_BYTES} bytes')
-        with open(path, 'rb') as stream:
-            data = stream.read()
-    except OSError as error:
-        raise JsonError(f'cannot read {path}: {error.strerror}') from None
+    data = read_limited(path, MAX_BYTES)
     try:
         return parse_json(data)
     except JsonError as error:

@@ -174,3 +174,16 @@ def test_inlined_schema_judges_like_the_schema_with_references(example):
                 .iter_errors(document)] == original
     with pytest.raises(genomes.GenomeError, match=r'^\$\.nodes\[2\]\.id'):
         genomes.validate(bad_id)
+
+
+def test_genome_files_that_never_end_or_are_too_large_in_bytes_are_refused(tmp_path):
+    from fgnp_controller.jsonio import JsonError, MAX_BYTES, parse_json
+    with pytest.raises(genomes.GenomeError, match='not a regular file'):
+        genomes.load('/dev/zero')
+    # Characters under the limit, bytes over it: each of these takes 3 bytes in UTF-8.
+    text = '"' + '\u20ac' * (MAX_BYTES // 3 + 1) + '"'
+    assert len(text) < MAX_BYTES
+    with pytest.raises(JsonError, match='larger than'):
+        parse_json(text)
+    with pytest.raises(JsonError, match='digit'):
+        parse_json('{"a": ' + '9' * 5000 + '}')

@@ -10,6 +10,7 @@ import hashlib
 import json
 import os
 
+from fgnp_controller.jsonio import read_limited
 import jsonschema
 import yaml
 
@@ -101,15 +102,31 @@ def load_config(path=None):
     return validate(merged, path)
 
 
+class _NoAliasLoader(yaml.SafeLoader):
+    """
+    safe_load that refuses aliases.
+
+    A config never needs them, and a few hundred bytes of nested aliases expand into
+    gigabytes (the billion laughs).
+    """
+
+    def compose_node(self, parent, index):
+        """Refuse an alias before anything is built from it."""
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None, None, 'anchors and aliases are not accepted in a config',
+                event.start_mark)
+        return super().compose_node(parent, index)
+
+
 def read_yaml_mapping(path, limit=1024 * 1024):
-    """Read a YAML file of at most `limit` bytes with safe_load; it must be a mapping."""
+    """Read a YAML file of at most `limit` bytes, safely and without aliases; a mapping."""
+    data = read_limited(path, limit, ConfigError)
     try:
-        with open(path) as stream:
-            if os.fstat(stream.fileno()).st_size > limit:
-                raise ConfigError(f'{path}: larger than {limit} bytes')
-            document = yaml.safe_load(stream)
-    except OSError as error:
-        raise ConfigError(f'cannot read {path}: {error.strerror}') from None
+        document = yaml.load(data.decode('utf-8'), Loader=_NoAliasLoader)
+    except UnicodeDecodeError as error:
+        raise ConfigError(f'{path}: not UTF-8 text: {error}') from None
     except yaml.YAMLError as error:
         raise ConfigError(f'{path}: not valid YAML: {error}') from None
     if not isinstance(document, dict):

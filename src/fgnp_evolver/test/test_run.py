@@ -176,6 +176,26 @@ def test_unsafe_or_broken_yaml_is_refused(tmp_path, text, words):
         load_config(path)
 
 
+BOMB = ('a: &a ["x","x","x","x","x","x","x","x","x"]\n'
+        'b: &b [*a,*a,*a,*a,*a,*a,*a,*a,*a]\nc: &c [*b,*b,*b,*b,*b,*b,*b,*b,*b]\n'
+        'd: &d [*c,*c,*c,*c,*c,*c,*c,*c,*c]\ngenerations: [*d,*d,*d,*d,*d,*d,*d,*d,*d]\n')
+
+
+@pytest.mark.parametrize('path, words', [
+    ('/dev/zero', 'not a regular file'), ('/dev/stdin', 'not a regular file'),
+    ('.', 'cannot read'), ('bomb.yaml', 'aliases are not accepted'),
+    ('big.yaml', 'larger than'), ('latin1.yaml', 'not UTF-8'),
+])
+def test_configs_that_never_end_or_explode_are_refused(tmp_path, path, words):
+    (tmp_path / 'bomb.yaml').write_text(BOMB)
+    (tmp_path / 'big.yaml').write_text('seed: 1\n' + '#' * (1024 * 1024) + '\n')
+    (tmp_path / 'latin1.yaml').write_bytes('seed: 1 # caf\xe9\n'.encode('latin-1'))
+    target = path if path.startswith('/') else str(tmp_path / path)
+    with pytest.raises(ConfigError, match=words) as caught:
+        load_config(target)
+    assert len(str(caught.value)) < 300
+
+
 def test_an_existing_run_directory_is_never_overwritten_without_force(tmp_path):
     (tmp_path / 'keep.txt').write_text('mine')
     with pytest.raises(RunDirectoryError, match='--force'):
