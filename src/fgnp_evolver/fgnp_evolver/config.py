@@ -9,12 +9,16 @@ import copy
 import hashlib
 import json
 import os
+import re
 
 from fgnp_controller.jsonio import read_limited
 import jsonschema
 import yaml
 
 _INT = {'type': 'integer'}
+# A Dask scheduler address: [tcp|tls|ws|wss://]host:port (empty: a local cluster).
+CLUSTER_ADDRESS = re.compile(
+    r'((tcp|tls|ws|wss)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):[0-9]{1,5}')
 _NUM = {'type': 'number'}
 
 
@@ -161,12 +165,36 @@ def validate(config, source='config'):
     low, high = config.get('genome', {}).get('time_range', [1, 1])
     if low > high:
         raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')
+    address = config.get('cluster', {}).get('address', '')
+    if address and not CLUSTER_ADDRESS.fullmatch(address):
+        raise ConfigError(f'{source}: cluster.address: {address!r} is not a Dask scheduler '
+                          'address (host:port, or tcp://host:port)')
+    instances = config.get('genome', {}).get('instances')
+    if instances is not None:
+        problem = instances_problem(instances)
+        if problem:
+            raise ConfigError(f'{source}: genome.instances: {problem}')
     from .fitness import FitnessConfig
     try:
         FitnessConfig(**config.get('fitness', {}))
     except (TypeError, ValueError) as error:
         raise ConfigError(f'{source}: {error}') from None
     return config
+
+
+def instances_problem(instances):
+    """Say why node-type counts cannot make a genome (unknown type, no processing), or None."""
+    from fgnp_controller import nodes
+    for name in instances:
+        try:
+            nodes.node_class(name)
+        except nodes.UnknownNodeType as error:
+            return f"{error} (known: {', '.join(sorted(nodes.registry()))})"
+    processing = [name for name, count in instances.items()
+                  if count > 0 and issubclass(nodes.node_class(name), nodes.ProcessingNode)]
+    if not processing:
+        return 'a genome needs at least one processing node: give one type instances > 0'
+    return None
 
 
 def config_hash(config):

@@ -15,6 +15,7 @@ import sys
 from fgnp_controller.genome import GenomeError
 
 from .config import ConfigError, load_config, merge, validate
+from .evaluation import BackendError
 from .outputs import (best_genome, load_checkpoint, prepare, ProgressReporter,
                       RunDirectoryError, RunDirectoryReporter, write_test_report)
 from .run import evolve, held_out_test
@@ -148,7 +149,7 @@ def main(argv=None):
         if getattr(evaluator, 'reruns', 0):
             print(f're-run episodes (gaps or time-outs): {evaluator.reruns}')
         return 0
-    except (ConfigError, RunDirectoryError, GenomeError) as error:
+    except (ConfigError, RunDirectoryError, GenomeError, BackendError) as error:
         print(f'error: {error}', file=sys.stderr)
         return 2
     except KeyboardInterrupt:

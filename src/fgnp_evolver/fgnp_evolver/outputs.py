@@ -48,7 +48,11 @@ def prepare(directory, force=False):
     if os.path.isdir(directory) and os.listdir(directory) and not force:
         raise RunDirectoryError(f'{directory} exists and is not empty: use --resume to go on '
                                 'with it, or --force to overwrite it')
-    os.makedirs(os.path.join(directory, 'elites'), exist_ok=True)
+    try:
+        os.makedirs(os.path.join(directory, 'elites'), exist_ok=True)
+    except OSError as error:  # a file where a directory is wanted, no permission, ...
+        raise RunDirectoryError(f'cannot make the run directory {directory}: '
+                                f'{error.strerror or error}') from None
 
 
 def save_checkpoint(directory, config, state):

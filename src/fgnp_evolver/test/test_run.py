@@ -223,12 +223,29 @@ def evolve_command(*args, cwd):
     (['--population', '1'], 'population'),
     (['--config', 'missing.yaml'], 'cannot read'),
     (['--resume', 'nowhere'], 'no checkpoint'),
+    (['--cluster-address', 'not-an-address'], 'not a Dask scheduler address'),
+    (['--config', 'no_processing.yaml'], 'at least one processing node'),
+    (['--config', 'unknown_type.yaml'], "unknown node type 'teleport'"),
 ])
 def test_the_command_refuses_bad_input_with_one_line(tmp_path, args, words):
+    (tmp_path / 'no_processing.yaml').write_text(
+        'genome:\n  instances: {ball_angle: 2, speed: 0, fuzzy_rl: 0, avoid_north: 0,\n'
+        '    avoid_east: 0, avoid_south: 0, avoid_west: 0, nearest_wall: 0}\n')
+    (tmp_path / 'unknown_type.yaml').write_text('genome:\n  instances: {teleport: 2}\n')
     result = evolve_command(*args, '--out', str(tmp_path / 'run'), cwd=tmp_path)
     assert result.returncode == 2
     assert words in result.stderr and 'Traceback' not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize('where', ['file', 'below_a_file'])
+def test_an_out_directory_that_cannot_be_made_is_one_line(tmp_path, where):
+    (tmp_path / 'a_file').write_text('mine')
+    out = tmp_path / 'a_file' if where == 'file' else tmp_path / 'a_file' / 'run'
+    result = evolve_command('--out', str(out), cwd=tmp_path)
+    assert result.returncode == 2
+    assert 'Traceback' not in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert (tmp_path / 'a_file').read_text() == 'mine'
 
 
 def test_the_command_runs_and_refuses_to_overwrite(tmp_path):

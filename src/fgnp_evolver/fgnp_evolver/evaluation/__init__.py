@@ -101,6 +101,10 @@ def evaluate_genome(genome, episodes, settings):
     return mean_score([score for _, score, _ in play_episodes(genome, episodes, settings)])
 
 
+class BackendError(RuntimeError):
+    """A backend that cannot start as asked (a missing extra, an unreachable scheduler)."""
+
+
 class Evaluator:
     """The interface of every backend."""
 

@@ -9,7 +9,7 @@ scheduler with `--cluster-address tcp://host:8786` (workers started there with
 address a local cluster of `workers` processes is started.
 """
 
-from . import evaluate_genome, Evaluator
+from . import BackendError, evaluate_genome, Evaluator
 
 
 class ClusterEvaluator(Evaluator):
@@ -20,11 +20,15 @@ class ClusterEvaluator(Evaluator):
         try:
             from dask.distributed import Client, LocalCluster
         except ImportError as error:  # the optional extra is not installed
-            raise RuntimeError('the cluster backend needs dask[distributed]: '
+            raise BackendError('the cluster backend needs dask[distributed]: '
                                f'pip install "dask[distributed]" ({error})') from None
         self.cluster = None
         if address:
-            self.client = Client(address)
+            try:
+                self.client = Client(address, timeout=30)
+            except (OSError, TimeoutError, ValueError) as error:
+                raise BackendError(f'cannot reach the Dask scheduler at {address}: '
+                                   f'{error}') from None
         else:
             self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1,
                                         processes=True, dashboard_address=None)
