@@ -4,8 +4,9 @@ import json
 import os
 import signal
 import subprocess
+import time
 
-from conftest import wait_for
+from conftest import REPO, wait_for
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
 import pytest
@@ -45,7 +46,7 @@ def test_controller_and_sim_processes_run_an_episode(processes):
                           f'__ns:={ns}', '-p', 'mode:=lockstep')
     controller = processes.start('ros2', 'run', 'fgnp_controller', 'run', '--genome',
                                  example_genome(), '--no-learn', '--seed', '3', '--ros-args',
-                                 '-r', f'__ns:={ns}')
+                                 '-r', f'__ns:={ns}', '-p', 'auto_reset:=false')
     rclpy.init()
     node = rclpy.create_node('system_observer', namespace=ns)
     executor = SingleThreadedExecutor()
@@ -96,3 +97,54 @@ def test_train_pursuit_refuses_bad_arguments(tmp_path):
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 2
     assert 'episodes' in result.stderr and 'Traceback' not in result.stderr
+
+
+@pytest.mark.parametrize('first', ['sim', 'controller'])
+def test_the_readme_commands_play_episodes_in_either_start_order(processes, first):
+    # The README's two commands, as typed (here in a namespace of their own): a lockstep
+    # simulator and `run --genome`, neither told to reset, play one episode and the next.
+    ns = f'/sys_readme_{first}'
+    commands = {
+        'sim': ('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-p', 'mode:=lockstep',
+                '-r', f'__ns:={ns}'),
+        'controller': ('ros2', 'run', 'fgnp_controller', 'run', '--genome',
+                       os.path.join(REPO, 'results', 'paper', 'best.json'), '--ros-args',
+                       '-r', f'__ns:={ns}'),
+    }
+    second = 'controller' if first == 'sim' else 'sim'
+    rclpy.init()
+    node = rclpy.create_node('readme_observer', namespace=ns)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    states = []
+    node.create_subscription(WorldState, 'world_state', states.append,
+                             QoSProfile(depth=2048, reliability=ReliabilityPolicy.RELIABLE))
+
+    def spin(timeout):
+        executor.spin_once(timeout_sec=timeout)
+    try:
+        children = {first: processes.start(*commands[first])}
+        if first == 'sim':
+            wait_for(lambda: node.count_publishers('world_state') >= 1, 'the simulator', spin)
+        else:
+            wait_for(lambda: node.count_subscribers('world_state') >= 2, 'the controller',
+                     spin)
+        deadline = time.monotonic() + 2.0  # the first one is well up before the second
+        while time.monotonic() < deadline:
+            spin(0.05)
+        children[second] = processes.start(*commands[second])
+        wait_for(lambda: any(s.done for s in states), 'a whole episode', spin, timeout=90)
+        last = next(s for s in states if s.done)
+        # In lockstep only commands advance the simulator: step 1000 means 1000 answers.
+        assert last.step == 1000
+        wait_for(lambda: any(s.episode != last.episode and s.step >= 10 for s in states),
+                 'the next episode', spin, timeout=90)
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        executor.shutdown()
+        rclpy.try_shutdown()
+    for child in children.values():
+        code, _, err = processes.stop(child, signal.SIGINT)
+        assert code == 0, err
+        assert 'Traceback' not in err

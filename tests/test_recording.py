@@ -123,14 +123,18 @@ def test_controller_run_with_record_records_its_namespace(ros, processes, tmp_pa
     genome = os.path.join(get_package_share_directory('fgnp_controller'), 'examples',
                           'example_pursuit_avoid.json')
     bag = tmp_path / 'run_bag'
+    # A one-step start-up episode: the controller picks it up (the simulator repeats its
+    # step 0 to each new subscriber) and is done with it before the recorded ones.
     sim = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
-                          '__ns:=/rec3', '-p', 'mode:=lockstep', '-p', 'publish_clock:=false')
+                          '__ns:=/rec3', '-p', 'mode:=lockstep', '-p', 'publish_clock:=false',
+                          '-p', 'max_steps:=1')
     controller = processes.start('ros2', 'run', 'fgnp_controller', 'run', '--genome', genome,
-                                 '--record', str(bag), '--ros-args', '-r', '__ns:=/rec3')
+                                 '--record', str(bag), '--ros-args', '-r', '__ns:=/rec3',
+                                 '-p', 'auto_reset:=false')
     client = node.create_client(ResetEpisode, '/rec3/sim/reset')
     done = []
     node.create_subscription(WorldState, '/rec3/world_state',
-                             lambda m: done.append(m) if m.done else None,
+                             lambda m: done.append(m) if m.done and m.episode else None,
                              QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
 
     def spin(timeout):

@@ -6,6 +6,13 @@ The `controller` node: a GNP individual driving the simulator over ROS.
 Subscribes `world_state`, publishes `cmd_vel`: exactly one command for each state that is not
 `done` (so it drives a lockstep simulator, and follows a realtime one). Publishes
 `~/active_node` at every step. Service `~/load_genome` swaps the genome between episodes.
+
+Started with a genome (`--genome`) and `auto_reset` on (the default) it also plays episode
+after episode on its own: when an episode is done, or when no state has come for
+`idle_reset` s while `sim/reset` is there, it asks the simulator for the next episode
+(`episode_steps` steps, placement seed drawn from `seed` and the episode number). Without a
+start-up genome (the evolver's worker pairs), or with `auto_reset:=false` (a program that
+runs the episodes itself), it never resets.
 """
 
 import argparse
@@ -13,7 +20,7 @@ import os
 import sys
 
 from fgnp_msgs.msg import ActiveNode, WorldState
-from fgnp_msgs.srv import LoadGenome
+from fgnp_msgs.srv import LoadGenome, ResetEpisode
 from fgnp_sim.observation import observe
 from fgnp_sim.parameters import Setting
 from fgnp_sim.recorder import Recorder
@@ -22,6 +29,7 @@ from fgnp_sim.ros_parameters import declare_settings, validating_callback
 from fgnp_sim.sim_node import command_qos, world_state_qos
 from geometry_msgs.msg import Twist
 import numpy as np
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 import rclpy.utilities
@@ -48,7 +56,19 @@ SETTINGS = (
             'every episode; empty: do not.'),
     Setting('record', '', '', 'Record the default topics of this namespace into a new '
             'rosbag2/MCAP bag here; empty: do not.'),
+    Setting('auto_reset', True, '', 'With a start-up genome: ask sim/reset for the next '
+            'episode when one is done or none runs.'),
+    Setting('episode_steps', 1000, '', 'With a start-up genome: steps of each episode it asks '
+            'sim/reset for.', low=1, high=2 ** 31 - 1, integer=True),
+    Setting('idle_reset', 2.0, 's', 'With a start-up genome: ask for an episode when no state '
+            'has come for this long.', low=0.1, high=3600.0),
 )
+
+
+def _start_key(msg):
+    # A repeated step 0 is the same message; a new reset has another stamp or placement.
+    return (msg.header.stamp.sec, msg.header.stamp.nanosec, msg.robot.x, msg.robot.y,
+            msg.robot.theta, msg.ball.x, msg.ball.y)
 
 
 class ControllerNode(Node):
@@ -63,7 +83,9 @@ class ControllerNode(Node):
         self.half_width = 0.5 * self.settings['field_width']
         self.program = None
         self.pending_seed = None
+        self.pending_episode = None
         self.episode = None
+        self.episode_start = None  # what identifies the step 0 of the running episode
         self.last_step = -1
         if self.settings['genome']:
             document = genomes.load(self.settings['genome'])
@@ -73,6 +95,15 @@ class ControllerNode(Node):
         self.active_pub = self.create_publisher(ActiveNode, '~/active_node', 100)
         self.create_subscription(WorldState, 'world_state', self._on_state, world_state_qos())
         self.create_service(LoadGenome, '~/load_genome', self._on_load_genome)
+        self.reset_client = None
+        if self.program is not None and self.settings['auto_reset']:
+            self.reset_client = self.create_client(ResetEpisode, 'sim/reset')
+            self.reset_pending = False
+            # Idle time on the steady clock: with use_sim_time a stopped simulator also
+            # stops /clock.
+            self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+            self.last_state_time = self.steady.now()
+            self.create_timer(0.25, self._on_idle_timer, clock=self.steady)
         self._cmd = Twist()
         self._active = ActiveNode()
         self.recorder = None
@@ -120,23 +151,60 @@ class ControllerNode(Node):
             return response
         self.program = program
         # The next episode that starts (step 0) draws from exactly this seed; states of an
-        # episode that was running before the load are not answered any more.
+        # episode that was running before the load are not answered any more. Bound to an
+        # episode, only that episode's step 0 starts it: a simulator that repeats an older
+        # pending state to a new subscriber cannot take the seed.
         self.pending_seed = request.seed
+        self.pending_episode = request.episode if request.bind_episode else None
         self.episode = None
         response.success = True
         response.message = f'loaded a genome of {len(program.ids)} nodes'
         return response
 
+    # -- episodes of a start-up genome --------------------------------------------------------
+
+    def _on_idle_timer(self):
+        idle = (self.steady.now() - self.last_state_time).nanoseconds * 1e-9
+        if idle >= self.settings['idle_reset']:
+            self._request_episode(0 if self.episode is None else self.episode + 1)
+
+    def _request_episode(self, episode):
+        if self.reset_pending or not self.reset_client.service_is_ready():
+            return
+        seed = np.random.SeedSequence([self.settings['seed'], episode]).generate_state(
+            1, dtype=np.uint64)[0]
+        request = ResetEpisode.Request(episode=episode % 2 ** 32, seed=int(seed),
+                                       max_steps=self.settings['episode_steps'])
+        self.reset_pending = True
+        self.last_state_time = self.steady.now()
+        self.reset_client.call_async(request).add_done_callback(self._on_reset_done)
+
+    def _on_reset_done(self, future):
+        self.reset_pending = False
+        response = future.result()
+        if response is not None and not response.success:
+            self.get_logger().warning(f'sim/reset refused: {response.message}',
+                                      throttle_duration_sec=5.0)
+
+    # -- stepping ----------------------------------------------------------------------------
+
     def _on_state(self, msg):
         program = self.program
+        if self.reset_client is not None:
+            self.last_state_time = self.steady.now()
         if program is None:
             return
+        if self.pending_episode is not None and msg.episode != self.pending_episode:
+            return  # not the episode the loaded genome is for
         if msg.step == 0 or msg.episode != self.episode:
-            if msg.episode == self.episode and self.last_step == 0:
-                return  # step 0 of this episode was answered already
+            start = _start_key(msg)
+            if msg.episode == self.episode and start == self.episode_start and \
+                    self.pending_seed is None:
+                return  # this step 0 again (a simulator repeats it to a new subscriber)
             if msg.step != 0 and self.pending_seed is not None:
                 return  # an episode from before ~/load_genome: abandoned
             self._start_episode(msg.episode)
+            self.episode_start = start if msg.step == 0 else None
         elif msg.step <= self.last_step:
             return  # answered already, or a stale state
         self.last_step = msg.step
@@ -145,6 +213,8 @@ class ControllerNode(Node):
         if msg.done:
             program.finish(observation)
             self._save_model()
+            if self.reset_client is not None:
+                self._request_episode(msg.episode + 1)
             return
         linear, angular = program.step(observation)
         self._cmd.linear.x = linear
@@ -160,6 +230,7 @@ class ControllerNode(Node):
         self.active_pub.publish(active)
 
     def _start_episode(self, episode):
+        self.pending_episode = None
         if self.pending_seed is not None:
             seed, self.pending_seed = self.pending_seed, None
         else:

@@ -33,8 +33,11 @@ class Rig:
 
     def __init__(self, namespace, controller_parameters):
         self.executor = SingleThreadedExecutor()
+        # The start-up episode lasts one step, so that a controller that picks it up (the
+        # simulator repeats its step 0 to each new subscriber) is done before the tests'.
         self.sim = SimNode(namespace=namespace,
-                           parameter_overrides=[Parameter('mode', value='lockstep')])
+                           parameter_overrides=[Parameter('mode', value='lockstep'),
+                                                Parameter('max_steps', value=1)])
         self.controller = ControllerNode(namespace=namespace, parameter_overrides=[
             Parameter(k, value=v) for k, v in controller_parameters.items()])
         self.node = rclpy.create_node('observer', namespace=namespace)
@@ -63,6 +66,10 @@ class Rig:
 
     def episode(self, episode, seed, steps):
         self.wait(lambda: self.node.count_subscribers('cmd_vel') >= 2, 'the subscribers')
+        self.wait(lambda: any(s.episode == 0 and s.done for s in self.states),
+                  'the end of the start-up episode')
+        for _ in range(10):  # its one command has arrived
+            self.executor.spin_once(timeout_sec=0.01)
         start = len(self.commands)
         reply = self.call(self.reset_client, ResetEpisode.Request(
             episode=episode, seed=seed, max_steps=steps))
@@ -83,7 +90,7 @@ class Rig:
 
 @pytest.fixture
 def rig(ros):
-    rig = Rig('/t_ctl', {'genome': EXAMPLE, 'learn': False})
+    rig = Rig('/t_ctl', {'genome': EXAMPLE, 'learn': False, 'auto_reset': False})
     yield rig
     rig.close()
 
@@ -134,5 +141,30 @@ def test_the_same_seeds_give_the_same_episode_as_in_process(rig):
     assert reply.success
     states, _ = rig.episode(4, seed=21, steps=100)
     local = run_episode(World(), Program(document), 21, 77, 100)
+    assert [(s.robot.x, s.robot.y, s.ball.x) for s in states] == \
+        [(s.robot_x, s.robot_y, s.ball_x) for s in local]
+
+
+def test_a_genome_bound_to_an_episode_ignores_the_others(rig):
+    from fgnp_controller.episode import run_episode
+    from fgnp_controller.interpreter import Program
+    from fgnp_sim.world import World
+    document = genomes.load(EXAMPLE)
+    rig.wait(lambda: any(s.episode == 0 and s.done for s in rig.states), 'start-up episode')
+    reply = rig.call(rig.load_client, LoadGenome.Request(
+        genome_json=json.dumps(document), seed=78, learn=False, epsilon=0.0,
+        bind_episode=True, episode=6))
+    assert reply.success
+    # Another episode starts first: the controller leaves it alone (no command, no step).
+    before = len(rig.commands)
+    assert rig.call(rig.reset_client, ResetEpisode.Request(episode=5, seed=1,
+                                                           max_steps=10)).success
+    for _ in range(40):
+        rig.executor.spin_once(timeout_sec=0.01)
+    assert len(rig.commands) == before
+    assert [s.step for s in rig.states if s.episode == 5] == [0]
+    # Its own episode takes the seed: the same states as in process.
+    states, _ = rig.episode(6, seed=22, steps=50)
+    local = run_episode(World(), Program(document), 22, 78, 50)
     assert [(s.robot.x, s.robot.y, s.ball.x) for s in states] == \
         [(s.robot_x, s.robot_y, s.ball_x) for s in local]

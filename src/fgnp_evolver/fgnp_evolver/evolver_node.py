@@ -131,7 +131,8 @@ class WorkerPair:
         self.phase = self.LOADING
         self.last_progress = time.monotonic()
         request = LoadGenome.Request(genome_json=genome_json, seed=job.episode.controller_seed,
-                                     learn=job.learn, epsilon=job.epsilon)
+                                     learn=job.learn, epsilon=job.epsilon, bind_episode=True,
+                                     episode=episode_id)
         self.load_client.call_async(request).add_done_callback(self._loaded)
 
     def _loaded(self, future):

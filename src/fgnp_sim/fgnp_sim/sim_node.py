@@ -14,6 +14,7 @@ import sys
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
 from geometry_msgs.msg import PoseStamped, Twist
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -86,7 +87,12 @@ class SimNode(Node):
         self.clock_ns = 0
         self.episode_start_ns = 0
 
-        self.state_pub = self.create_publisher(WorldState, 'world_state', world_state_qos())
+        # In lockstep the simulator waits for a command per state; a controller that joins
+        # after a state was published would wait for ever, so the pending state is sent
+        # again whenever a new world_state subscriber matches (either start order works).
+        self.state_pub = self.create_publisher(
+            WorldState, 'world_state', world_state_qos(),
+            event_callbacks=PublisherEventCallbacks(matched=self._on_matched))
         self.robot_pub = self.create_publisher(PoseStamped, 'robot/pose', 10)
         self.ball_pub = self.create_publisher(PoseStamped, 'ball/pose', 10)
         self.clock_pub = self.create_publisher(Clock, '/clock', 10)
@@ -133,6 +139,11 @@ class SimNode(Node):
             self.timer = None
         if mode == 'realtime':
             self.timer = self.create_timer(self.world.config.control_period, self._on_timer)
+
+    def _on_matched(self, status):
+        if status.current_count_change > 0 and self.settings['mode'] == 'lockstep' and \
+                self.world.last_state is not None:
+            self.state_pub.publish(self._state_msg)
 
     # -- stepping --------------------------------------------------------------------------
 
