@@ -99,17 +99,22 @@ def test_train_pursuit_refuses_bad_arguments(tmp_path):
     assert 'episodes' in result.stderr and 'Traceback' not in result.stderr
 
 
-@pytest.mark.parametrize('first', ['sim', 'controller'])
-def test_the_readme_commands_play_episodes_in_either_start_order(processes, first):
-    # The README's two commands, as typed (here in a namespace of their own): a lockstep
-    # simulator and `run --genome`, neither told to reset, play one episode and the next.
-    ns = f'/sys_readme_{first}'
+@pytest.mark.parametrize('first, mode, sim_time', [
+    ('sim', 'lockstep', False), ('controller', 'lockstep', False),
+    ('sim', 'lockstep', True), ('controller', 'realtime', True)])
+def test_the_readme_commands_play_episodes_in_either_start_order(processes, first, mode,
+                                                                  sim_time):
+    # The README's two commands, as typed (here in a namespace of their own): a simulator
+    # and `run --genome`, neither told to reset, play one episode and the next; also with
+    # use_sim_time on every node, as launch files often set it.
+    ns = f'/sys_readme_{first}_{mode}_{int(sim_time)}'
+    extra = ('-p', 'use_sim_time:=true') if sim_time else ()
     commands = {
-        'sim': ('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-p', 'mode:=lockstep',
-                '-r', f'__ns:={ns}'),
+        'sim': ('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-p', f'mode:={mode}',
+                '-r', f'__ns:={ns}', *extra),
         'controller': ('ros2', 'run', 'fgnp_controller', 'run', '--genome',
                        os.path.join(REPO, 'results', 'paper', 'best.json'), '--ros-args',
-                       '-r', f'__ns:={ns}'),
+                       '-r', f'__ns:={ns}', *extra),
     }
     second = 'controller' if first == 'sim' else 'sim'
     rclpy.init()
@@ -135,8 +140,11 @@ def test_the_readme_commands_play_episodes_in_either_start_order(processes, firs
         children[second] = processes.start(*commands[second])
         wait_for(lambda: any(s.done for s in states), 'a whole episode', spin, timeout=90)
         last = next(s for s in states if s.done)
-        # In lockstep only commands advance the simulator: step 1000 means 1000 answers.
         assert last.step == 1000
+        if mode == 'lockstep':  # only commands advance it: step 1000 means 1000 answers
+            assert sum(1 for s in states if s.episode == last.episode) >= 2
+        else:  # realtime: the controller's commands were applied (not the watchdog's stop)
+            assert any(s.command.linear.x > 0 for s in states if s.episode == last.episode)
         wait_for(lambda: any(s.episode != last.episode and s.step >= 10 for s in states),
                  'the next episode', spin, timeout=90)
     finally:

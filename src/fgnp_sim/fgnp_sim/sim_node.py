@@ -14,6 +14,7 @@ import sys
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
 from geometry_msgs.msg import PoseStamped, Twist
+from rclpy.clock import Clock as RosClock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -39,6 +40,12 @@ def command_qos():
     """Return the QoS of cmd_vel: reliable, so that lockstep loses no step."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                       reliability=ReliabilityPolicy.RELIABLE)
+
+
+def clock_qos():
+    """Return the QoS of /clock: best effort, keep last 1 (rclpy's time source subscribes so)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                      reliability=ReliabilityPolicy.BEST_EFFORT)
 
 
 def fill_world_state(msg, state, stamp_ns):
@@ -95,7 +102,10 @@ class SimNode(Node):
             event_callbacks=PublisherEventCallbacks(matched=self._on_matched))
         self.robot_pub = self.create_publisher(PoseStamped, 'robot/pose', 10)
         self.ball_pub = self.create_publisher(PoseStamped, 'ball/pose', 10)
-        self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.clock_pub = self.create_publisher(Clock, '/clock', clock_qos())
+        # The simulator is the source of /clock: its own loop and watchdog run on steady
+        # time, whatever use_sim_time says (on the ROS clock they would wait for themselves).
+        self.steady = RosClock(clock_type=ClockType.STEADY_TIME)
         self.create_subscription(Twist, 'cmd_vel', self._on_command, command_qos())
         self.create_service(ResetEpisode, '~/reset', self._on_reset)
         self._state_msg = WorldState()
@@ -138,7 +148,8 @@ class SimNode(Node):
             self.destroy_timer(self.timer)
             self.timer = None
         if mode == 'realtime':
-            self.timer = self.create_timer(self.world.config.control_period, self._on_timer)
+            self.timer = self.create_timer(self.world.config.control_period, self._on_timer,
+                                           clock=self.steady)
 
     def _on_matched(self, status):
         if status.current_count_change > 0 and self.settings['mode'] == 'lockstep' and \
@@ -154,12 +165,12 @@ class SimNode(Node):
                 self._step(*command)
         else:
             self.latest_command = command
-            self.last_command_ns = self.get_clock().now().nanoseconds
+            self.last_command_ns = self.steady.now().nanoseconds
 
     def _on_timer(self):
         if self.world.done:
             return
-        now = self.get_clock().now().nanoseconds
+        now = self.steady.now().nanoseconds
         timeout_ns = self.settings['command_timeout'] * 1e9
         if self.last_command_ns is None or now - self.last_command_ns > timeout_ns:
             self.latest_command = (0.0, 0.0)  # no command for a while: stop the robot
@@ -183,7 +194,8 @@ class SimNode(Node):
         if self.ball_pub.get_subscription_count():
             _fill_pose(self._ball_msg, stamp, state.ball_x, state.ball_y, 0.0)
             self.ball_pub.publish(self._ball_msg)
-        if self.settings['publish_clock']:
+        if self.settings['publish_clock'] and self.clock_ns > 0:
+            # Time 0 means "not set yet" to a node on sim time: the first tick is step 1.
             self._clock_msg.clock = stamp
             self.clock_pub.publish(self._clock_msg)
 

@@ -5,13 +5,14 @@ import time
 
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
-from fgnp_sim.sim_node import SimNode, world_state_qos
+from fgnp_sim.sim_node import clock_qos, SimNode, world_state_qos
 from geometry_msgs.msg import Pose2D, Twist
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 
 TIMEOUT = 20.0  # s; a failing condition gives up after this (never a measured time)
@@ -28,7 +29,10 @@ class Client:
         self.clocks = []
         self.node.create_subscription(WorldState, 'world_state', self.states.append,
                                       world_state_qos())
-        self.node.create_subscription(Clock, '/clock', self.clocks.append, 100)
+        # Best effort as /clock is offered (rclpy's time source takes depth 1; the test keeps
+        # every tick it gets).
+        self.node.create_subscription(Clock, '/clock', self.clocks.append,
+                                      QoSProfile(depth=100, reliability=clock_qos().reliability))
         self.cmd = self.node.create_publisher(Twist, 'cmd_vel', 100)
         self.reset_client = self.node.create_client(ResetEpisode, 'sim/reset')
 
@@ -155,7 +159,8 @@ def test_clock_advances_by_control_period_per_step(lockstep):
         return [c.clock.sec * 10**9 + c.clock.nanosec for c in lockstep.clocks]
 
     lockstep.wait_for(lambda: stamps[-1] in clock_stamps(), '/clock')
-    assert [t for t in clock_stamps() if t >= stamps[0]] == stamps
+    assert [t for t in clock_stamps() if t >= stamps[0]] == [t for t in stamps if t > 0]
+    assert min(clock_stamps()) > 0  # time 0 is "not set" to a node on sim time
 
 
 def test_bad_poses_are_refused_and_the_node_keeps_serving(lockstep):
@@ -236,8 +241,12 @@ def test_two_namespaced_simulators_do_not_interfere(executor):
     assert second.episode_states(1)[0].robot.x == b.state.robot.x
 
 
-def test_realtime_steps_on_its_timer_and_stops_without_commands(executor):
-    start_sim(executor, '/t_rt', mode='realtime', command_timeout=0.2)
+@pytest.mark.parametrize('use_sim_time', [False, True])
+def test_realtime_steps_on_its_timer_and_stops_without_commands(executor, use_sim_time):
+    # With use_sim_time the simulator still runs: it is the source of /clock, so its
+    # loop and watchdog are on steady time.
+    start_sim(executor, '/t_rt', mode='realtime', command_timeout=0.2,
+              use_sim_time=use_sim_time)
     client = Client(executor, '/t_rt')
     client.wait_for_connections()
     reply = client.reset(episode=5, seed=8, max_steps=0)
