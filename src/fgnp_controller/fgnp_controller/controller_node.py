@@ -25,7 +25,7 @@ from fgnp_sim.observation import observe
 from fgnp_sim.parameters import Setting
 from fgnp_sim.recorder import Recorder
 from fgnp_sim.ros_main import spin_node
-from fgnp_sim.ros_parameters import declare_settings, validating_callback
+from fgnp_sim.ros_parameters import applying_callback, declare_settings, validating_callback
 from fgnp_sim.sim_node import command_qos, world_state_qos
 from geometry_msgs.msg import Twist
 import numpy as np
@@ -38,16 +38,19 @@ from . import genome as genomes
 from .interpreter import MAX, Program, SAMPLE
 
 SETTINGS = (
-    Setting('genome', '', '', 'Genome JSON file to run; empty: wait for ~/load_genome.'),
-    Setting('epsilon', 0.05, '', 'Exploration rate of the Fuzzy-RL nodes when learning.',
-            low=0.0, high=1.0),
-    Setting('learn', True, '', 'Online Fuzzy-RL learning (test mode); false: greedy.'),
+    Setting('genome', '', '', 'Genome JSON file run from start-up; empty: wait for '
+            '~/load_genome (which swaps genomes at run time).', read_only=True),
+    Setting('epsilon', 0.05, '', "Exploration rate of the start-up genome's Fuzzy-RL "
+            'nodes when learning (~/load_genome gives its own).', low=0.0, high=1.0,
+            read_only=True),
+    Setting('learn', True, '', 'Online Fuzzy-RL learning of the start-up genome (test '
+            'mode); false: greedy (~/load_genome gives its own).', read_only=True),
     Setting('seed', 0, '', 'Base seed of branch draws and exploration, per episode.',
             low=0, high=2 ** 63 - 1, integer=True),
-    Setting('branch_mode', SAMPLE, '', 'sample: draw fuzzy branches; max: largest degree.',
-            choices=(SAMPLE, MAX)),
-    Setting('max_angular_speed', 20.0, 'rad/s', 'Turn-rate limit of the commands.',
-            low=0.01, high=200.0),
+    Setting('branch_mode', SAMPLE, '', 'sample: draw fuzzy branches; max: largest degree '
+            '(a change applies to the genomes loaded after it).', choices=(SAMPLE, MAX)),
+    Setting('max_angular_speed', 20.0, 'rad/s', 'Turn-rate limit of the commands (a change '
+            'applies to the genomes loaded after it).', low=0.01, high=200.0),
     Setting('field_length', 1.5, 'm', 'Field length, for the wall observations.',
             low=0.5, high=10.0),
     Setting('field_width', 1.3, 'm', 'Field width, for the wall observations.',
@@ -55,9 +58,9 @@ SETTINGS = (
     Setting('save_model', '', '', 'Write the online-learned Fuzzy-RL model here after '
             'every episode; empty: do not.'),
     Setting('record', '', '', 'Record the default topics of this namespace into a new '
-            'rosbag2/MCAP bag here; empty: do not.'),
+            'rosbag2/MCAP bag here, from start-up; empty: do not.', read_only=True),
     Setting('auto_reset', True, '', 'With a start-up genome: ask sim/reset for the next '
-            'episode when one is done or none runs.'),
+            'episode when one is done or none runs.', read_only=True),
     Setting('episode_steps', 1000, '', 'With a start-up genome: steps of each episode it asks '
             'sim/reset for.', low=1, high=2 ** 31 - 1, integer=True),
     Setting('idle_reset', 2.0, 's', 'With a start-up genome: ask for an episode when no state '
@@ -78,7 +81,8 @@ class ControllerNode(Node):
         """Declare parameters, load the start-up genome if one is given, create interfaces."""
         super().__init__('controller', **kwargs)
         self.settings = declare_settings(self, SETTINGS)
-        self.add_on_set_parameters_callback(validating_callback(SETTINGS, self._on_change))
+        self.add_on_set_parameters_callback(validating_callback(SETTINGS))
+        self.add_post_set_parameters_callback(applying_callback(SETTINGS, self._on_change))
         self.half_length = 0.5 * self.settings['field_length']
         self.half_width = 0.5 * self.settings['field_width']
         self.program = None
@@ -125,8 +129,10 @@ class ControllerNode(Node):
         super().destroy_node()
 
     def _on_change(self, changes):
+        # seed, save_model, episode_steps and idle_reset are read where they are used.
         self.settings = dict(self.settings, **changes)
-        return None
+        self.half_length = 0.5 * self.settings['field_length']
+        self.half_width = 0.5 * self.settings['field_width']
 
     def _build(self, document, learn, epsilon):
         return Program(document, learn=learn, epsilon=epsilon,

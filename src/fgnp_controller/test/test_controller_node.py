@@ -168,3 +168,23 @@ def test_a_genome_bound_to_an_episode_ignores_the_others(rig):
     local = run_episode(World(), Program(document), 22, 78, 50)
     assert [(s.robot.x, s.robot.y, s.ball.x) for s in states] == \
         [(s.robot_x, s.robot_y, s.ball_x) for s in local]
+
+
+def test_start_up_parameters_are_read_only_and_the_others_act(rig):
+    from rclpy.parameter_client import AsyncParameterClient
+    client = AsyncParameterClient(rig.node, '/t_ctl/controller')
+    rig.wait(client.services_are_ready, 'parameter services')
+    for name, value in (('genome', '/tmp/other.json'), ('learn', True), ('record', 'bag'),
+                        ('epsilon', 0.5), ('auto_reset', True)):
+        future = client.set_parameters([Parameter(name, value=value)])
+        rig.wait(future.done, 'set_parameters')
+        result = future.result().results[0]
+        assert not result.successful and 'read-only' in result.reason and name in result.reason
+    future = client.set_parameters([Parameter('epsilon', value=2.0)])
+    rig.wait(future.done, 'set_parameters')
+    assert not future.result().results[0].successful
+    # The field size acts at once: the wall observations use it.
+    future = client.set_parameters([Parameter('field_length', value=3.0)])
+    rig.wait(future.done, 'set_parameters')
+    assert future.result().results[0].successful
+    assert rig.controller.half_length == 1.5

@@ -23,15 +23,19 @@ from .ros_main import spin_node
 from .ros_parameters import declare_settings
 from .sim_node import world_state_qos
 
+# All start-up settings (the server and the scene are made once): read-only at run time.
 SETTINGS = (
-    Setting('host', '127.0.0.1', '', 'Address the WebSocket server listens on.'),
+    Setting('host', '127.0.0.1', '', 'Address the WebSocket server listens on.',
+            read_only=True),
     Setting('port', 8765, '', 'TCP port of the WebSocket server.', low=1, high=65535,
-            integer=True),
+            integer=True, read_only=True),
     Setting('field_length', 1.5, 'm', 'Field length, for the walls drawn.', low=0.5,
-            high=10.0),
-    Setting('field_width', 1.3, 'm', 'Field width, for the walls drawn.', low=0.5, high=10.0),
-    Setting('robot_size', 0.075, 'm', 'Robot side.', low=0.01, high=1.0),
-    Setting('ball_diameter', 0.0427, 'm', 'Ball diameter.', low=0.005, high=1.0),
+            high=10.0, read_only=True),
+    Setting('field_width', 1.3, 'm', 'Field width, for the walls drawn.', low=0.5, high=10.0,
+            read_only=True),
+    Setting('robot_size', 0.075, 'm', 'Robot side.', low=0.01, high=1.0, read_only=True),
+    Setting('ball_diameter', 0.0427, 'm', 'Ball diameter.', low=0.005, high=1.0,
+            read_only=True),
 )
 STATE_SCHEMA = {
     'type': 'object',

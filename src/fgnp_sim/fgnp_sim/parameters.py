@@ -24,6 +24,7 @@ class Setting:
     high: float = None
     choices: tuple = None
     integer: bool = False
+    read_only: bool = False  # a start-up setting: a change at run time is refused
 
     def check(self, value):
         """Return None when `value` is acceptable, else the reason it is not."""
@@ -94,11 +95,11 @@ WORLD_SETTINGS = (
 NODE_SETTINGS = (
     Setting('mode', 'realtime', '',
             'realtime: step on a timer; lockstep: one step per cmd_vel.', choices=RUN_MODES),
-    _num('max_steps', 1000, '', 0, 2 ** 31 - 1,
-         'Default episode length in control steps (0: unlimited); a reset may set it.',
-         integer=True),
-    _num('seed', 0, '', 0, 2 ** 63 - 1, 'Seed of the episode started at start-up.',
-         integer=True),
+    Setting('max_steps', 1000, '', 'Length of the episode started at start-up, in control '
+            'steps (0: unlimited); each reset gives its own.', low=0, high=2 ** 31 - 1,
+            integer=True, read_only=True),
+    Setting('seed', 0, '', 'Seed of the episode started at start-up.', low=0,
+            high=2 ** 63 - 1, integer=True, read_only=True),
     Setting('publish_clock', True, '', 'Publish the simulation time on /clock.'),
     _num('command_timeout', 0.5, 's', 0.01, 60.0,
          'Realtime mode: stop the robot when no cmd_vel came for this long.'),

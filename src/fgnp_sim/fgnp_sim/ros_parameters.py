@@ -11,7 +11,8 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 def descriptor(setting):
     """Build the ParameterDescriptor of a Setting: description with unit, and its range."""
     unit = f' [{setting.unit}]' if setting.unit else ''
-    result = ParameterDescriptor(description=setting.description + unit)
+    result = ParameterDescriptor(description=setting.description + unit,
+                                 read_only=setting.read_only)
     if setting.choices is not None:
         result.additional_constraints = 'one of: ' + ', '.join(setting.choices)
     elif isinstance(setting.default, (bool, str)):
@@ -48,7 +49,9 @@ def validating_callback(settings, on_valid=None):
     """
     Return a set-parameters callback that refuses what a Setting rejects, with the reason.
 
-    `on_valid(changes)` may refuse a consistent-looking change by returning a reason string.
+    `on_valid(changes)` may refuse a consistent-looking change by returning a reason
+    string; it only checks (the change is applied afterwards, by `applying_callback`).
+    Read-only settings are refused by rclpy itself, naming the parameter.
     """
     table = {s.name: s for s in settings}
 
@@ -67,5 +70,17 @@ def validating_callback(settings, on_valid=None):
             if problem:
                 return SetParametersResult(successful=False, reason=problem)
         return SetParametersResult(successful=True)
+
+    return callback
+
+
+def applying_callback(settings, apply):
+    """Return a post-set-parameters callback: `apply({name: value})` of accepted changes."""
+    names = {s.name for s in settings}
+
+    def callback(parameters):
+        changes = {p.name: p.value for p in parameters if p.name in names}
+        if changes:
+            apply(changes)
 
     return callback

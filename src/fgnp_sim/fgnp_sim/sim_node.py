@@ -22,7 +22,7 @@ from rosgraph_msgs.msg import Clock
 
 from .parameters import NODE_SETTINGS, WORLD_SETTINGS, WorldConfig
 from .ros_main import spin_node
-from .ros_parameters import declare_settings, validating_callback
+from .ros_parameters import applying_callback, declare_settings, validating_callback
 from .world import Pose, ResetError, World
 
 FRAME_ID = 'field'
@@ -87,6 +87,8 @@ class SimNode(Node):
         self.settings = declare_settings(self, WORLD_SETTINGS + NODE_SETTINGS)
         self.add_on_set_parameters_callback(
             validating_callback(WORLD_SETTINGS + NODE_SETTINGS, self._check_change))
+        self.add_post_set_parameters_callback(
+            applying_callback(WORLD_SETTINGS + NODE_SETTINGS, self._apply_change))
         self.world = World(WorldConfig.from_mapping(self.settings))
         self.world_config_dirty = False
         self.period_ns = round(self.world.config.control_period * 1e9)
@@ -131,17 +133,18 @@ class SimNode(Node):
     # -- parameters ------------------------------------------------------------------------
 
     def _check_change(self, changes):
-        merged = dict(self.settings, **changes)
         try:
-            WorldConfig.from_mapping(merged)
+            WorldConfig.from_mapping(dict(self.settings, **changes))
         except ValueError as error:
             return str(error)
-        self.settings = merged
+        return None
+
+    def _apply_change(self, changes):
+        self.settings = dict(self.settings, **changes)
         if any(name in WorldConfig.__dataclass_fields__ for name in changes):
             self.world_config_dirty = True  # applied at the next reset
         if 'mode' in changes:
             self._apply_mode(changes['mode'])
-        return None
 
     def _apply_mode(self, mode):
         if self.timer is not None:

@@ -218,9 +218,32 @@ def test_invalid_parameters_are_refused_with_the_reason(lockstep):
     results = future.result().results
     assert not results[0].successful and 'one of passive, kicked' in results[0].reason
     assert not results[1].successful
-    future = client.set_parameters([Parameter('max_steps', value=25)])
+    future = client.set_parameters([Parameter('command_timeout', value=0.3)])
     lockstep.wait_for(future.done, 'set_parameters')
     assert future.result().results[0].successful
+
+
+def test_start_up_parameters_are_read_only_and_the_others_act(lockstep):
+    client = AsyncParameterClient(lockstep.node, '/t_lock/sim')
+    lockstep.wait_for(lambda: client.services_are_ready(), 'parameter services')
+    for name, value in (('seed', 5), ('max_steps', 25)):
+        future = client.set_parameters([Parameter(name, value=value)])
+        lockstep.wait_for(future.done, 'set_parameters')
+        result = future.result().results[0]
+        assert not result.successful and 'read-only' in result.reason and name in result.reason
+    # mode acts at once: in realtime the simulator steps on its own, without commands.
+    assert lockstep.reset(episode=30, seed=2, max_steps=0).success
+    future = client.set_parameters([Parameter('mode', value='realtime')])
+    lockstep.wait_for(future.done, 'set_parameters')
+    assert future.result().results[0].successful
+    lockstep.wait_for(lambda: len(lockstep.episode_states(30)) > 5, 'steps on the timer')
+    # A world parameter acts at the next reset: a longer field keeps robots farther out.
+    future = client.set_parameters([Parameter('mode', value='lockstep'),
+                                    Parameter('field_length', value=4.0)])
+    lockstep.wait_for(future.done, 'set_parameters')
+    assert all(r.successful for r in future.result().results)
+    xs = [abs(lockstep.reset(episode=31 + k, seed=k).state.robot.x) for k in range(30)]
+    assert max(xs) > 0.75  # beyond the default field's half length
 
 
 def test_two_namespaced_simulators_do_not_interfere(executor):
