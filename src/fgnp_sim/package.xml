@@ -16,12 +16,16 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
-  <!-- pymunk, rosbags and foxglove-sdk (the live view) have no Debian/Ubuntu package and no
-       rosdep key: they come from PyPI (requirements.txt at the repository root). -->
+  <!-- pymunk and foxglove-sdk (the live view) have no Debian/Ubuntu package: their pip keys
+       are in rosdep/fgnp.yaml at the repository root (rosbags' key is rosdep's own). -->
+  <exec_depend>python3-pymunk-pip</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
 
   <export>
     <build_type>ament_python</build_type>
