@@ -42,8 +42,10 @@ def test_a_bad_genome_file_exits_2_with_one_line(tmp_path, content, words):
 
 def test_controller_and_sim_processes_run_an_episode(processes):
     ns = '/sys_pair'
+    # A one-step start-up episode: the controller picks it up (the simulator repeats its
+    # step 0 to each new subscriber) and is done with it before the test's own.
     sim = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
-                          f'__ns:={ns}', '-p', 'mode:=lockstep')
+                          f'__ns:={ns}', '-p', 'mode:=lockstep', '-p', 'max_steps:=1')
     controller = processes.start('ros2', 'run', 'fgnp_controller', 'run', '--genome',
                                  example_genome(), '--no-learn', '--seed', '3', '--ros-args',
                                  '-r', f'__ns:={ns}', '-p', 'auto_reset:=false')
@@ -61,10 +63,15 @@ def test_controller_and_sim_processes_run_an_episode(processes):
             executor.spin_once(timeout_sec=timeout)
         wait_for(client.service_is_ready, 'sim/reset', spin)
         wait_for(lambda: node.count_subscribers('world_state') >= 2, 'the controller', spin)
+        # A state has come: this subscription is matched (the simulator repeats its pending
+        # state to each new subscriber), so it sees the whole episode below.
+        wait_for(lambda: states, 'the first state', spin)
         future = client.call_async(ResetEpisode.Request(episode=1, seed=5, max_steps=120))
         wait_for(future.done, 'the reset', spin)
-        wait_for(lambda: any(s.done for s in states), 'the end of the episode', spin)
-        assert [s.step for s in states if s.episode == 1] == list(range(121))
+        wait_for(lambda: any(s.done and s.episode == 1 for s in states),
+                 'the end of the episode', spin)
+        # Repeats (a subscriber that matched late) are dropped by their step, as nodes do.
+        assert sorted({s.step for s in states if s.episode == 1}) == list(range(121))
     finally:
         executor.remove_node(node)
         node.destroy_node()
@@ -102,8 +109,8 @@ def test_train_pursuit_refuses_bad_arguments(tmp_path):
 @pytest.mark.parametrize('first, mode, sim_time', [
     ('sim', 'lockstep', False), ('controller', 'lockstep', False),
     ('sim', 'lockstep', True), ('controller', 'realtime', True)])
-def test_the_readme_commands_play_episodes_in_either_start_order(processes, first, mode,
-                                                                  sim_time):
+def test_the_readme_commands_play_episodes_in_either_start_order(
+        processes, first, mode, sim_time):
     # The README's two commands, as typed (here in a namespace of their own): a simulator
     # and `run --genome`, neither told to reset, play one episode and the next; also with
     # use_sim_time on every node, as launch files often set it.

@@ -22,6 +22,7 @@ ROSDEP_KEYS = {
 OPTIONAL = {'dask'}
 # ROS packages whose Python module has the package's name.
 ROS_PACKAGES = {'rclpy', 'rcl_interfaces', 'geometry_msgs', 'std_msgs', 'rosgraph_msgs',
+                'nav_msgs', 'visualization_msgs',
                 'ament_index_python', 'ament_flake8', 'ament_pep257', 'fgnp_msgs',
                 'fgnp_sim', 'fgnp_controller', 'fgnp_evolver'}
 

@@ -12,6 +12,7 @@
     kick_rate: 0.5              # 1/s, kicked mode
     kick_speed: 1.0             # m/s, kicked mode
     publish_clock: true         # publish /clock for use_sim_time
+    use_stamped_velocity: false # cmd_vel as geometry_msgs/TwistStamped instead of Twist
     command_timeout: 0.5        # s, realtime: stop when no cmd_vel came for this long
     field_length: 1.5           # m, along x
     field_width: 1.3            # m, along y

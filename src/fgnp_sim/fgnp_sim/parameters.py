@@ -101,6 +101,8 @@ NODE_SETTINGS = (
     Setting('seed', 0, '', 'Seed of the episode started at start-up.', low=0,
             high=2 ** 63 - 1, integer=True, read_only=True),
     Setting('publish_clock', True, '', 'Publish the simulation time on /clock.'),
+    Setting('use_stamped_velocity', False, '', 'cmd_vel is geometry_msgs/TwistStamped (as '
+            "Jazzy's diff_drive_controller speaks it), not Twist.", read_only=True),
     _num('command_timeout', 0.5, 's', 0.01, 60.0,
          'Realtime mode: stop the robot when no cmd_vel came for this long.'),
 )

@@ -13,16 +13,19 @@ import sys
 
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
+from nav_msgs.msg import Odometry
 from rclpy.clock import Clock as RosClock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from visualization_msgs.msg import MarkerArray
 
 from .parameters import NODE_SETTINGS, WORLD_SETTINGS, WorldConfig
 from .ros_main import spin_node
 from .ros_parameters import applying_callback, declare_settings, validating_callback
+from .ros_views import field_markers, fill_odometry, move_markers, odometry
 from .world import Pose, ResetError, World
 
 FRAME_ID = 'field'
@@ -40,6 +43,13 @@ def command_qos():
     """Return the QoS of cmd_vel: reliable, so that lockstep loses no step."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                       reliability=ReliabilityPolicy.RELIABLE)
+
+
+def latched_qos():
+    """Return a latched QoS (reliable, transient local, keep last 1), for the markers."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def clock_qos():
@@ -108,7 +118,13 @@ class SimNode(Node):
         # The simulator is the source of /clock: its own loop and watchdog run on steady
         # time, whatever use_sim_time says (on the ROS clock they would wait for themselves).
         self.steady = RosClock(clock_type=ClockType.STEADY_TIME)
-        self.create_subscription(Twist, 'cmd_vel', self._on_command, command_qos())
+        self.odom_pub = self.create_publisher(Odometry, 'odom', 10)
+        self.markers_pub = self.create_publisher(MarkerArray, 'field/markers', latched_qos())
+        if self.settings['use_stamped_velocity']:
+            self.create_subscription(TwistStamped, 'cmd_vel',
+                                     lambda msg: self._on_command(msg.twist), command_qos())
+        else:
+            self.create_subscription(Twist, 'cmd_vel', self._on_command, command_qos())
         self.create_service(ResetEpisode, '~/reset', self._on_reset)
         self._state_msg = WorldState()
         self._state_msg.header.frame_id = FRAME_ID
@@ -117,6 +133,8 @@ class SimNode(Node):
         self._ball_msg = PoseStamped()
         self._ball_msg.header.frame_id = FRAME_ID
         self._clock_msg = Clock()
+        self._odom_msg = odometry(FRAME_ID)
+        self._markers = field_markers(FRAME_ID, self.world.config)
 
         self.latest_command = (0.0, 0.0)
         self.last_command_ns = None
@@ -124,6 +142,7 @@ class SimNode(Node):
         self.world.reset(seed=self.settings['seed'], max_steps=self.settings['max_steps'])
         self._apply_mode(self.settings['mode'])
         self._publish(self.world.last_state)
+        self._publish_markers(self.world.last_state)
         config = self.world.config
         mode = self.settings['mode']
         self.get_logger().info(
@@ -197,6 +216,10 @@ class SimNode(Node):
         if self.ball_pub.get_subscription_count():
             _fill_pose(self._ball_msg, stamp, state.ball_x, state.ball_y, 0.0)
             self.ball_pub.publish(self._ball_msg)
+        if self.odom_pub.get_subscription_count():
+            self.odom_pub.publish(fill_odometry(self._odom_msg, state, stamp))
+        if self.markers_pub.get_subscription_count():
+            self.markers_pub.publish(move_markers(self._markers, state, stamp))
         if self.settings['publish_clock'] and self.clock_ns > 0:
             # Time 0 means "not set yet" to a node on sim time: the first tick is step 1.
             self._clock_msg.clock = stamp
@@ -227,14 +250,20 @@ class SimNode(Node):
             self.period_ns = round(world.config.control_period * 1e9)
             self.world_config_dirty = False
             self._apply_mode(self.settings['mode'])
+            self._markers = field_markers(FRAME_ID, world.config)
         self.latest_command = (0.0, 0.0)
         self.last_command_ns = None
         self._publish(state)
+        self._publish_markers(state)  # latched: a viewer that joins later gets this field
         response.success = True
         response.message = f'episode {request.episode} started'
         response.state = fill_world_state(WorldState(), state, self.clock_ns)
         response.state.header.frame_id = FRAME_ID
         return response
+
+    def _publish_markers(self, state):
+        self.markers_pub.publish(move_markers(self._markers, state,
+                                              self._state_msg.header.stamp))
 
     def _refuse(self, response, reason):
         response.success = False

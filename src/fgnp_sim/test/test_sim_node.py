@@ -21,7 +21,7 @@ TIMEOUT = 20.0  # s; a failing condition gives up after this (never a measured t
 class Client:
     """A test-side node: a service client, a cmd_vel publisher and state subscribers."""
 
-    def __init__(self, executor, namespace):
+    def __init__(self, executor, namespace, command_type=Twist):
         self.node = rclpy.create_node('sim_test_client', namespace=namespace)
         executor.add_node(self.node)
         self.executor = executor
@@ -33,7 +33,7 @@ class Client:
         # every tick it gets).
         self.node.create_subscription(Clock, '/clock', self.clocks.append,
                                       QoSProfile(depth=100, reliability=clock_qos().reliability))
-        self.cmd = self.node.create_publisher(Twist, 'cmd_vel', 100)
+        self.cmd = self.node.create_publisher(command_type, 'cmd_vel', 100)
         self.reset_client = self.node.create_client(ResetEpisode, 'sim/reset')
 
     def wait_for(self, condition, what):
@@ -285,3 +285,83 @@ def test_realtime_steps_on_its_timer_and_stops_without_commands(executor, use_si
                     and len(client.episode_states(5)) > 60, 'the stop')
     steps = [s.step for s in client.episode_states(5)]
     assert steps == list(range(steps[0], steps[0] + len(steps)))
+
+
+def test_odometry_agrees_with_world_state_at_every_step(executor):
+    from nav_msgs.msg import Odometry
+    start_sim(executor, '/t_odom', mode='lockstep')
+    client = Client(executor, '/t_odom')
+    odometry = []
+    client.node.create_subscription(Odometry, 'odom', odometry.append, 100)
+    client.wait_for_connections()
+    client.wait_for(lambda: client.node.count_publishers('odom') > 0, 'odom')
+    assert client.reset(episode=40, seed=9, max_steps=30).success
+    states = client.drive_lockstep(40, [(1.0, 3.0)] * 30)
+    client.wait_for(lambda: len(odometry) >= 31, 'odometry of every step')
+    by_stamp = {(o.header.stamp.sec, o.header.stamp.nanosec): o for o in odometry}
+    for state in states:
+        o = by_stamp[(state.header.stamp.sec, state.header.stamp.nanosec)]
+        assert (o.header.frame_id, o.child_frame_id) == ('field', 'base_link')
+        assert o.pose.pose.position.x == state.robot.x and o.pose.pose.position.y == \
+            state.robot.y
+        yaw = 2.0 * math.atan2(o.pose.pose.orientation.z, o.pose.pose.orientation.w)
+        assert math.remainder(yaw - state.robot.theta, 2 * math.pi) == pytest.approx(0.0)
+        # REP 105: the twist is in the body frame; turned back it is the field velocity.
+        c, s = math.cos(state.robot.theta), math.sin(state.robot.theta)
+        vx, vy = o.twist.twist.linear.x, o.twist.twist.linear.y
+        assert c * vx - s * vy == pytest.approx(state.robot_velocity.linear.x, abs=1e-12)
+        assert s * vx + c * vy == pytest.approx(state.robot_velocity.linear.y, abs=1e-12)
+        assert o.twist.twist.angular.z == state.robot_velocity.angular.z
+    moving = [o for o in odometry if abs(o.twist.twist.linear.x) > 0.5]
+    assert moving and all(abs(o.twist.twist.linear.y) < 0.1 * abs(o.twist.twist.linear.x)
+                          for o in moving)  # forward along the body, hardly sideways
+
+
+def test_the_latched_markers_draw_the_configured_field(executor):
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+    from visualization_msgs.msg import Marker, MarkerArray
+    start_sim(executor, '/t_markers', mode='lockstep', field_length=2.2, field_width=1.8)
+    client = Client(executor, '/t_markers')
+    client.wait_for_connections()
+    arrays = []
+    # Joins after the simulator published them: a latched topic still delivers them.
+    client.node.create_subscription(MarkerArray, 'field/markers', arrays.append, QoSProfile(
+        depth=1, reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    client.wait_for(lambda: arrays, 'the markers')
+    markers = {m.id: m for m in arrays[-1].markers}
+    north, east, south, west = (markers[k] for k in range(4))
+    assert all(m.header.frame_id == 'field' for m in markers.values())
+    assert east.type == Marker.CUBE and markers[11].type == Marker.SPHERE
+    # Inner faces on the field's edges: x = +-1.1 m, y = +-0.9 m.
+    assert east.pose.position.x - east.scale.x / 2 == pytest.approx(1.1)
+    assert west.pose.position.x + west.scale.x / 2 == pytest.approx(-1.1)
+    assert north.pose.position.y - north.scale.y / 2 == pytest.approx(0.9)
+    assert south.pose.position.y + south.scale.y / 2 == pytest.approx(-0.9)
+    assert east.scale.y == pytest.approx(1.8) and north.scale.x > 2.2
+    state = client.reset(episode=41, seed=3).state
+    client.wait_for(lambda: arrays[-1].markers[4].pose.position.x == state.robot.x,
+                    'the robot marker at the reset pose')
+
+
+def test_a_stamped_command_drives_the_robot_as_a_plain_one(executor):
+    from geometry_msgs.msg import TwistStamped
+    start_sim(executor, '/t_plain', mode='lockstep')
+    start_sim(executor, '/t_stamped', mode='lockstep', use_stamped_velocity=True)
+    plain = Client(executor, '/t_plain')
+    stamped = Client(executor, '/t_stamped', command_type=TwistStamped)
+
+    def send_stamped(linear, angular=0.0):
+        msg = TwistStamped()
+        msg.header.frame_id = 'base_link'
+        msg.twist.linear.x, msg.twist.angular.z = float(linear), float(angular)
+        stamped.cmd.publish(msg)
+    stamped.send = send_stamped
+    commands = [(1.5, 2.0)] * 20 + [(0.5, -4.0)] * 20
+    runs = []
+    for client in (plain, stamped):
+        client.wait_for_connections()
+        assert client.reset(episode=42, seed=11, max_steps=40).success
+        runs.append([(s.robot.x, s.robot.y, s.robot.theta)
+                     for s in client.drive_lockstep(42, commands)])
+    assert runs[0] == runs[1] and runs[0][-1] != runs[0][0]
