@@ -267,3 +267,8 @@ def test_the_command_runs_and_refuses_to_overwrite(tmp_path):
     assert resumed.returncode == 0, resumed.stderr
     rows = list(csv.DictReader((tmp_path / 'run' / 'history.csv').open()))
     assert len(rows) == 3
+
+
+def test_local_workers_are_capped_at_the_cores():
+    with LocalEvaluator(1000) as evaluator:
+        assert evaluator.workers == (os.cpu_count() or 1)

@@ -29,6 +29,8 @@ from .ros_views import field_markers, fill_odometry, move_markers, odometry
 from .world import Pose, ResetError, World
 
 FRAME_ID = 'field'
+RESET_QUEUE = 4096  # sim/reset requests waiting to be served
+PUBLISHER_CHECK_EVERY = 100  # lockstep commands between two looks for extra cmd_vel publishers
 # world_state keeps a whole paper-length episode, so a slower subscriber misses nothing.
 WORLD_STATE_DEPTH = 2048
 
@@ -125,7 +127,10 @@ class SimNode(Node):
                                      lambda msg: self._on_command(msg.twist), command_qos())
         else:
             self.create_subscription(Twist, 'cmd_vel', self._on_command, command_qos())
-        self.create_service(ResetEpisode, '~/reset', self._on_reset)
+        # Requests queue up to RESET_QUEUE deep (the default 10 dropped a burst silently).
+        self.create_service(ResetEpisode, '~/reset', self._on_reset,
+                            qos_profile=QoSProfile(depth=RESET_QUEUE,
+                                                   reliability=ReliabilityPolicy.RELIABLE))
         self._state_msg = WorldState()
         self._state_msg.header.frame_id = FRAME_ID
         self._robot_msg = PoseStamped()
@@ -138,6 +143,7 @@ class SimNode(Node):
 
         self.latest_command = (0.0, 0.0)
         self.last_command_ns = None
+        self.commands_seen = 0
         self.timer = None
         self.world.reset(seed=self.settings['seed'], max_steps=self.settings['max_steps'])
         self._apply_mode(self.settings['mode'])
@@ -183,6 +189,14 @@ class SimNode(Node):
     def _on_command(self, msg):
         command = (msg.linear.x, msg.angular.z)
         if self.settings['mode'] == 'lockstep':
+            self.commands_seen += 1
+            if self.commands_seen % PUBLISHER_CHECK_EVERY == 1 and \
+                    self.count_publishers('cmd_vel') > 1:
+                # Each command advances one step: two controllers would advance two a state.
+                self.get_logger().warning(
+                    f"{self.count_publishers('cmd_vel')} publishers on cmd_vel in lockstep: "
+                    'every command advances a step, so the episode runs faster than any '
+                    'one of them answers', throttle_duration_sec=10.0)
             if not self.world.done:
                 self._step(*command)
         else:

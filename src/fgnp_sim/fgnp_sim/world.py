@@ -191,10 +191,20 @@ class World:
         high = (self.half_length - margin, self.half_width - margin)
         for _ in range(10000):
             rx, ry, bx, by = rng.uniform(low * 2, high * 2)
-            if math.hypot(bx - rx, by - ry) >= c.start_separation:
+            if math.hypot(bx - rx, by - ry) >= c.start_separation and \
+                    self._clear_of_corners(rx, ry) and self._clear_of_corners(bx, by):
                 heading = rng.uniform(-math.pi, math.pi)
                 return Pose(float(rx), float(ry), float(heading)), Pose(float(bx), float(by))
         raise ResetError('the field is too small for start_separation')
+
+    def _clear_of_corners(self, x, y):
+        # With corner triangles, a random start keeps start_wall_clearance from their long
+        # side too: the line |x| + |y| = half length + half width - corner size.
+        c = self.config
+        if not c.corner_triangles:
+            return True
+        gap = self.half_length + self.half_width - c.corner_size - abs(x) - abs(y)
+        return gap / math.sqrt(2.0) >= c.start_wall_clearance
 
     def _pose_problem(self, robot, ball):
         values = (robot.x, robot.y, robot.theta, ball.x, ball.y)

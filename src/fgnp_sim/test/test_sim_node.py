@@ -365,3 +365,10 @@ def test_a_stamped_command_drives_the_robot_as_a_plain_one(executor):
         runs.append([(s.robot.x, s.robot.y, s.robot.theta)
                      for s in client.drive_lockstep(42, commands)])
     assert runs[0] == runs[1] and runs[0][-1] != runs[0][0]
+
+
+def test_a_burst_of_resets_is_answered_in_full(lockstep):
+    futures = [lockstep.reset_client.call_async(ResetEpisode.Request(episode=100 + k, seed=k))
+               for k in range(500)]
+    lockstep.wait_for(lambda: all(f.done() for f in futures), 'every answer')
+    assert all(f.result().success for f in futures)

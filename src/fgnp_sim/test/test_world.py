@@ -197,6 +197,16 @@ def test_fresh_space_per_episode():
     assert world.space is not first
 
 
+def test_random_starts_keep_clear_of_the_corner_triangles():
+    config = WorldConfig(corner_triangles=True, corner_size=0.3)
+    world = World(config)
+    limit = world.half_length + world.half_width - config.corner_size
+    for seed in range(300):
+        state = world.reset(seed=seed)
+        for x, y in ((state.robot_x, state.robot_y), (state.ball_x, state.ball_y)):
+            assert (limit - abs(x) - abs(y)) / math.sqrt(2) >= config.start_wall_clearance
+
+
 def test_corner_triangles_keep_the_robot_out_of_the_corner():
     world = World(WorldConfig(corner_triangles=True))
     world.reset(robot=Pose(0.5, 0.4, math.atan2(1.3, 1.5)), ball=Pose(-0.5, -0.5))

@@ -15,8 +15,10 @@ class LocalEvaluator(Evaluator):
     """Evaluate genomes in `workers` processes (1: in this process, no pool)."""
 
     def __init__(self, workers=0):
-        """Start the pool; `workers` 0 means one per core."""
-        self.workers = workers or os.cpu_count() or 1
+        """Start the pool; `workers` 0 means one per core, and more than the cores is capped."""
+        cores = os.cpu_count() or 1
+        # Evaluation is CPU-bound: a process beyond the cores only adds start-up and memory.
+        self.workers = min(workers, cores) if workers else cores
         self.pool = None
         if self.workers > 1:
             # forkserver: safe even when the parent has started DDS threads.
