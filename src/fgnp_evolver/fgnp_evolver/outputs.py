@@ -62,6 +62,71 @@ def save_checkpoint(directory, config, state):
         'config_hash': config_hash(config), 'state': state.to_dict()})
 
 
+_INT = {'type': 'integer', 'minimum': 0}
+_NUMBER = {'type': 'number'}
+_SCORED = {'type': 'object', 'required': ['genome', 'fitness', 'generation'],
+           'properties': {'genome': {'type': 'object'}, 'fitness': _NUMBER,
+                          'generation': _INT, 'breakdown': {'type': 'object'}}}
+STATE_SCHEMA = {
+    'type': 'object',
+    'required': ['generation', 'population', 'rng_state', 'history', 'evaluations'],
+    'additionalProperties': False,
+    'properties': {
+        'generation': _INT,
+        'population': {'type': 'array', 'minItems': 2, 'items': {'type': 'object'}},
+        'rng_state': {
+            'type': 'object', 'required': ['bit_generator', 'state', 'has_uint32', 'uinteger'],
+            'properties': {
+                'bit_generator': {'const': 'PCG64'},
+                'state': {'type': 'object', 'required': ['state', 'inc'],
+                          'properties': {'state': _INT, 'inc': _INT}},
+                'has_uint32': {'enum': [0, 1]}, 'uinteger': _INT}},
+        'best': {'oneOf': [{'type': 'null'}, _SCORED]},
+        'history': {'type': 'array', 'items': {
+            'type': 'object', 'required': ['generation', 'best_fitness', 'evaluations']}},
+        'evaluations': _INT,
+        'stagnant': _INT,
+        'elapsed': {'type': 'number', 'minimum': 0},
+        'elites': {'type': 'array', 'items': _SCORED},
+    },
+}
+
+
+def _state_problem(fields, config):
+    """Say where and why a checkpoint's state cannot be resumed, or None."""
+    import jsonschema
+    error = jsonschema.exceptions.best_match(
+        jsonschema.Draft202012Validator(STATE_SCHEMA).iter_errors(fields))
+    if error is not None:
+        where = ''.join(f'[{p}]' if isinstance(p, int) else f'.{p}'
+                        for p in error.absolute_path)
+        return f'$.state{where}: {error.message[:200]}'
+    if len(fields['history']) != fields['generation']:
+        return (f"$.state.history: {len(fields['history'])} rows for generation "
+                f"{fields['generation']}")
+    if len(fields['population']) != config['population']:
+        return (f"$.state.population: {len(fields['population'])} individuals, the config "
+                f"has {config['population']}")
+    if fields['generation'] > 0 and fields.get('best') is None:
+        return '$.state.best: missing after the first generation'
+    try:
+        import numpy as np
+        np.random.default_rng().bit_generator.state = fields['rng_state']
+    except (TypeError, ValueError, KeyError, OverflowError) as error:
+        return f'$.state.rng_state: {error}'
+    genomes_at = [(f'$.state.population[{k}]', g) for k, g in enumerate(fields['population'])]
+    if fields.get('best'):
+        genomes_at.append(('$.state.best.genome', fields['best']['genome']))
+    genomes_at += [(f'$.state.elites[{k}].genome', e['genome'])
+                   for k, e in enumerate(fields.get('elites', []))]
+    for where, genome in genomes_at:
+        try:
+            genomes.validate(genome)
+        except genomes.GenomeError as error:
+            return f'{where}: {error}'
+    return None
+
+
 def load_checkpoint(directory):
     """Read and check a run's checkpoint; return (config, EvolutionState)."""
     path = os.path.join(directory, 'checkpoint.json')
@@ -75,14 +140,18 @@ def load_checkpoint(directory):
             document.get('version') != CHECKPOINT_VERSION:
         raise RunDirectoryError(f'{path} is not an FGNP checkpoint (version 1)')
     try:
-        config = validate(document['config'], path)
-        fields = document['state']
-        state = EvolutionState(**fields)
-        for individual in state.population:
-            genomes.validate(individual)
-    except (ConfigError, genomes.GenomeError, KeyError, TypeError) as error:
+        config = validate(document.get('config'), path) \
+            if isinstance(document.get('config'), dict) else None
+    except ConfigError as error:
         raise RunDirectoryError(f'{path} is damaged: {error}') from None
-    return config, state
+    if config is None:
+        raise RunDirectoryError(f'{path} is damaged: $.config: not a mapping')
+    fields = document.get('state')
+    problem = _state_problem(fields, config) if isinstance(fields, dict) else \
+        '$.state: not an object'
+    if problem:
+        raise RunDirectoryError(f'{path} is damaged: {problem}')
+    return config, EvolutionState(**fields)
 
 
 def best_genome(config, state):

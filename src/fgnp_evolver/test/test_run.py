@@ -272,3 +272,47 @@ def test_the_command_runs_and_refuses_to_overwrite(tmp_path):
 def test_local_workers_are_capped_at_the_cores():
     with LocalEvaluator(1000) as evaluator:
         assert evaluator.workers == (os.cpu_count() or 1)
+
+
+def _damage(state, case):
+    if case == 'rng_state missing':
+        del state['rng_state']
+    elif case == 'rng_state of another generator':
+        state['rng_state']['bit_generator'] = 'MT19937'
+    elif case == 'rng_state negative':
+        state['rng_state']['state']['inc'] = -1
+    elif case == 'generation a string':
+        state['generation'] = 'two'
+    elif case == 'population an object':
+        state['population'] = {'a': 1}
+    elif case == 'history shorter':
+        state['history'] = state['history'][:-1]
+    elif case == 'best a list':
+        state['best'] = [1, 2]
+    elif case == 'evaluations negative':
+        state['evaluations'] = -5
+    elif case == 'elite without genome':
+        del state['elites'][0]['genome']
+    elif case == 'individual not a genome':
+        state['population'][3] = {'format': 'fgnp-genome', 'version': 1, 'nodes': []}
+    elif case == 'unknown key':
+        state['colour'] = 'red'
+
+
+@pytest.mark.parametrize('case', [
+    'rng_state missing', 'rng_state of another generator', 'rng_state negative',
+    'generation a string', 'population an object', 'history shorter', 'best a list',
+    'evaluations negative', 'elite without genome', 'individual not a genome', 'unknown key'])
+def test_a_checkpoint_of_the_wrong_shape_is_refused_with_its_json_path(tmp_path, case):
+    run(tmp_path, small_config(generations=2))
+    path = tmp_path / 'checkpoint.json'
+    document = json.loads(path.read_text())
+    _damage(document['state'], case)
+    path.write_text(json.dumps(document))
+    with pytest.raises(RunDirectoryError, match=r'damaged: \$\.state') as caught:
+        load_checkpoint(tmp_path)
+    assert len(str(caught.value)) < 600
+    if case == 'rng_state negative':
+        result = evolve_command('--resume', str(tmp_path), cwd=tmp_path)
+        assert result.returncode == 2 and 'Traceback' not in result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1
