@@ -253,3 +253,36 @@ def test_flush_robot_spins_on_the_spot():
     turned = sum(math.remainder(b.robot_theta - a.robot_theta, 2 * math.pi)
                  for a, b in zip(states, states[1:]))
     assert turned > math.pi / 2
+
+
+LEAK_PROBE = '''
+import gc
+from fgnp_sim.world import World
+
+def rss_mb():
+    with open('/proc/self/status') as status:
+        return next(int(line.split()[1]) for line in status if line.startswith('VmRSS')) / 1024
+
+world = World()
+marks = {}
+for k in range(1, 12001):
+    world.reset(seed=k)
+    world.step(1.0, 2.0)
+    if k in (3000, 12000):
+        gc.collect()
+        marks[k] = rss_mb()
+print(marks[3000], marks[12000])
+'''
+
+
+def test_resets_do_not_grow_memory():
+    # A fresh space per episode must not keep the old ones alive: after 3,000 resets,
+    # 9,000 more add less than 10 MB (the allocator moves a few MB either way; the leak of
+    # issue 13, ~4 MB a thousand resets, would add 36). In a process of its own, so that
+    # no other test's memory counts.
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, '-c', LEAK_PROBE], capture_output=True, text=True,
+                         timeout=300, check=True).stdout.split()
+    warm, later = float(out[0]), float(out[1])
+    assert later - warm < 10.0, (warm, later)
