@@ -255,7 +255,7 @@ def test_flush_robot_spins_on_the_spot():
     assert turned > math.pi / 2
 
 
-LEAK_PROBE = '''
+LEAK_PROBE = """
 import gc
 from fgnp_sim.world import World
 
@@ -272,7 +272,7 @@ for k in range(1, 12001):
         gc.collect()
         marks[k] = rss_mb()
 print(marks[3000], marks[12000])
-'''
+"""
 
 
 def test_resets_do_not_grow_memory():
