@@ -159,3 +159,50 @@ def test_controller_run_with_record_records_its_namespace(ros, processes, tmp_pa
     active = [a for a in read_with_rosbags(bag, '/rec3/controller/active_node')
               if a.episode == 1]
     assert len(active) == 90 and {a.node_type for a in active} >= {'fuzzy_rl'}
+
+
+@pytest.mark.parametrize('environment', ['env.sh', 'venv and install/setup.bash'])
+def test_the_default_topics_are_recorded_in_both_usual_environments(ros, processes, tmp_path,
+                                                                    environment):
+    # The usual colcon habit, `source install/setup.bash` over the venv, leaves the venv (the
+    # wheels' ROS prefix) off AMENT_PREFIX_PATH: the recorder must still find geometry_msgs.
+    env = dict(os.environ)
+    if environment != 'env.sh':
+        venv = os.environ['VIRTUAL_ENV']
+        for name in ('AMENT_PREFIX_PATH', 'CMAKE_PREFIX_PATH'):
+            env[name] = ':'.join(p for p in env.get(name, '').split(':') if p and p != venv)
+    node, executor = ros
+    bag = tmp_path / 'bag'
+    ns = f"/rec_env{'1' if environment == 'env.sh' else '2'}"
+    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
+                               '--ros-args', '-r', f'__ns:={ns}', env=env)
+    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    commands = node.create_publisher(Twist, f'{ns}/cmd_vel', reliable)
+
+    def spin(timeout):
+        executor.spin_once(timeout_sec=timeout)
+    wait_for(lambda: commands.get_subscription_count(), 'the recorder on cmd_vel', spin)
+    for k in range(10):
+        command = Twist()
+        command.linear.x = float(k)
+        commands.publish(command)
+    assert commands.wait_for_all_acked()
+    code, _, err = processes.stop(recorder, signal.SIGTERM)
+    assert code == 0, err
+    assert 'not recording' not in err
+    assert [t.linear.x for t in read_with_rosbags(bag, f'{ns}/cmd_vel')] == \
+        [float(k) for k in range(10)]
+
+
+@pytest.mark.parametrize('type_name, words', [
+    ('antigravity/msg/Fly', 'not an interface package'), ('os/msg/Path', 'not an interface'),
+    ('geometry_msgs/msg/NoSuch', 'no message NoSuch'), ('geometry_msgs/Twist', 'not a message'),
+])
+def test_nothing_the_graph_names_is_imported_unless_it_is_an_interface(type_name, words):
+    import sys
+    from fgnp_sim.recorder import message_class
+    before = set(sys.modules)
+    with pytest.raises(ValueError, match=words):
+        message_class(type_name)
+    assert 'antigravity' not in set(sys.modules) - before
+    assert message_class('geometry_msgs/msg/Twist') is Twist

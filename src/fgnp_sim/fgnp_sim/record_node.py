@@ -20,11 +20,11 @@ from .ros_main import spin_node
 class RecordNode(Node):
     """A node that only records."""
 
-    def __init__(self, directory, topics):
-        """Start recording into `directory`."""
+    def __init__(self, directory, topics, strict=False):
+        """Start recording into `directory`; `strict` for topics asked for by name."""
         super().__init__('recorder')
         self.directory = directory
-        self.recorder = Recorder(self, directory, topics)
+        self.recorder = Recorder(self, directory, topics, strict=strict)
         self.get_logger().info(f'recording into {directory}')
 
     def destroy_node(self):
@@ -47,7 +47,8 @@ def main(args=None):
     if os.path.exists(options.output):
         print(f'error: {options.output} exists: a bag is never overwritten', file=sys.stderr)
         return 2
-    return spin_node(lambda: RecordNode(options.output, options.topics), argv)
+    strict = options.topics != list(DEFAULT_TOPICS)
+    return spin_node(lambda: RecordNode(options.output, options.topics, strict), argv)
 
 
 if __name__ == '__main__':

@@ -7,7 +7,10 @@ in the graph, with the type and QoS their publishers offer; each message is writ
 bytes that arrived, stamped with the node's clock at reception (as `ros2 bag record` does).
 """
 
+import glob
 import importlib
+import importlib.util
+import os
 import re
 
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -20,29 +23,63 @@ _TYPE_NAME = re.compile(r'^([a-z][a-z0-9_]*)/msg/([A-Z][A-Za-z0-9]*)$')
 
 
 def message_class(type_name):
-    """Return the Python class of an installed message type `pkg/msg/Name`."""
+    """
+    Return the Python class of a message type `pkg/msg/Name` that this process can import.
+
+    Nothing named by the graph is imported unless it is a rosidl-generated interface package
+    (its directory holds the `<pkg>_s__rosidl_typesupport_c` library), found where Python
+    finds packages: the venv, a sourced install, or both. The ament index is not asked,
+    since a venv's packages need not be on AMENT_PREFIX_PATH.
+    """
     match = _TYPE_NAME.match(type_name)
     if not match:
         raise ValueError(f'not a message type name: {type_name!r}')
-    from ament_index_python.packages import get_resource
+    package, name = match.groups()
+    spec = importlib.util.find_spec(package)  # locates without importing
+    locations = list(spec.submodule_search_locations or ()) if spec else []
+    if not any(glob.glob(os.path.join(place, f'{package}_s__rosidl_typesupport_c*'))
+               for place in locations):
+        raise ValueError(f'{package} is not an interface package this Python can import')
     try:
-        get_resource('rosidl_interfaces', match.group(1))
-    except LookupError:
-        raise ValueError(f'{match.group(1)} is not an installed interface package') from None
-    return getattr(importlib.import_module(f'{match.group(1)}.msg'), match.group(2))
+        return getattr(importlib.import_module(f'{package}.msg'), name)
+    except (ImportError, AttributeError):
+        raise ValueError(f'{package} has no message {name}') from None
+
+
+class RecorderError(ValueError):
+    """A topic asked for by name that cannot be recorded."""
 
 
 class Recorder:
     """Record `topics` (relative names resolve in the node's namespace) into a new bag."""
 
-    def __init__(self, node, directory, topics=DEFAULT_TOPICS, poll_period=0.2):
-        """Open the bag and start looking for the topics."""
+    def __init__(self, node, directory, topics=DEFAULT_TOPICS, poll_period=0.2,
+                 strict=False):
+        """
+        Open the bag and start looking for the topics.
+
+        `strict` (topics asked for by name): a topic there at start-up whose type cannot be
+        recorded raises RecorderError instead of being skipped with an error in the log.
+        """
         self.node = node
         self.topics = [node.resolve_topic_name(t) for t in topics]
-        self.bag = BagWriter(directory)
+        self.strict = strict
         self.subscriptions = {}
+        self.bag = None
+        if strict:
+            self._check_types()
+        self.bag = BagWriter(directory)
         self.timer = node.create_timer(poll_period, self._discover)
         self._discover()
+
+    def _check_types(self):
+        available = dict(self.node.get_topic_names_and_types())
+        for topic in self.topics:
+            if topic in available:
+                try:
+                    message_class(available[topic][0])
+                except ValueError as error:
+                    raise RecorderError(f'cannot record {topic}: {error}') from None
 
     def _discover(self):
         if self.bag is None:
@@ -57,8 +94,8 @@ class Recorder:
                 continue
             try:
                 cls = message_class(type_name)
-            except (ValueError, ImportError, AttributeError) as error:
-                self.node.get_logger().warning(f'not recording {topic}: {error}')
+            except ValueError as error:
+                self.node.get_logger().error(f'not recording {topic}: {error}')
                 self.subscriptions[topic] = None
                 continue
             reliable = all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE
