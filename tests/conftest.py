@@ -1,6 +1,8 @@
 """Shared helpers for the system tests: processes started by handle, stopped by handle."""
 
+import fcntl
 import os
+import re
 import signal
 import subprocess
 import time
@@ -56,3 +58,59 @@ def wait_for(condition, what, spin=None, timeout=TIMEOUT):
             spin(0.05)
         else:
             time.sleep(0.05)
+
+
+SHM = '/dev/shm'
+# Fast DDS shared-memory files: a segment or a port, each with a lock file ("_el"/"_sl") that
+# its live users hold; a port also has a mutex ("sem.<port>_mutex").
+_SHM_LOCK = re.compile(r'^fastrtps_([0-9a-z]{16}|port\d{1,5})(_el|_sl)$')
+_SHM_FILE = re.compile(r'^fastrtps_([0-9a-z]{16}|port\d{1,5})$')
+
+
+def _held(path):
+    try:
+        with open(path, 'ab') as stream:
+            fcntl.flock(stream, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fcntl.flock(stream, fcntl.LOCK_UN)
+        return False
+    except OSError:
+        return True
+
+
+def reclaim_shared_memory(before):
+    """
+    Remove the Fast DDS shared-memory files made since `before` whose users are all dead.
+
+    The tests SIGKILL processes on purpose, and a killed process cannot remove its files; a
+    file that existed before the tests, or that a live process holds, is never touched.
+    Returns the names removed.
+    """
+    removed = []
+    new = set(os.listdir(SHM)) - before
+    for name in sorted(new):
+        lock = _SHM_LOCK.match(name)
+        orphan = _SHM_FILE.match(name) and not any(
+            os.path.exists(os.path.join(SHM, name + suffix)) for suffix in ('_el', '_sl'))
+        if lock and not _held(os.path.join(SHM, name)):
+            base = name[:-3]
+        elif orphan:  # a clean exit may take the lock file away and leave the rest
+            base = name
+        else:
+            continue
+        for victim in (base, base + '_el', base + '_sl', f'sem.{base}_mutex'):
+            if victim in new and victim not in removed:
+                try:
+                    os.remove(os.path.join(SHM, victim))
+                    removed.append(victim)
+                except FileNotFoundError:
+                    pass
+    return removed
+
+
+@pytest.fixture(scope='session', autouse=True)
+def shared_memory_left_behind():
+    """Reclaim what the tests' killed processes left in /dev/shm, and only that."""
+    before = set(os.listdir(SHM)) if os.path.isdir(SHM) else None
+    yield
+    if before is not None:
+        reclaim_shared_memory(before)

@@ -9,7 +9,7 @@ import subprocess
 import sys
 import time
 
-from conftest import wait_for
+from conftest import reclaim_shared_memory, SHM, wait_for
 from fgnp_evolver.evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
 from fgnp_evolver.evaluation.local import LocalEvaluator
 import pytest
@@ -196,3 +196,27 @@ def test_sigterm_stops_the_soak_and_its_worker_pairs(tmp_path):
     assert soak.returncode == 130, err
     assert 'interrupted' in err and 'Traceback' not in err
     assert pair and not leftovers  # the pair stopped: no orphans
+
+
+def test_what_a_killed_node_leaves_in_shared_memory_is_reclaimed_and_nothing_else(processes):
+    before = set(os.listdir(SHM))
+    alive = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
+                            '__ns:=/shm_alive')
+    doomed = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
+                             '__ns:=/shm_doomed')
+    wait_for(lambda: len(set(os.listdir(SHM)) - before) >= 4, 'their shared memory')
+    time.sleep(2.0)  # both well up
+    doomed.send_signal(signal.SIGKILL)
+    doomed.wait()
+    with_alive = set(os.listdir(SHM))
+    removed = reclaim_shared_memory(before)
+    assert removed, 'the killed node left files that were not reclaimed'
+    assert not set(removed) & before
+    # The live node's files are held and stay; it still works after the reclaim.
+    left = set(os.listdir(SHM))
+    assert left == with_alive - set(removed)
+    assert alive.poll() is None
+    code, _, err = processes.stop(alive)
+    assert code == 0, err
+    reclaim_shared_memory(before)  # what the clean exit left (shared ports), if anything
+    assert not set(os.listdir(SHM)) - before, sorted(set(os.listdir(SHM)) - before)
