@@ -30,7 +30,7 @@ from fgnp_controller.jsonio import JsonError, read_json, write_json_atomic, writ
 import yaml
 
 from .config import config_hash, ConfigError, validate
-from .run import EvolutionState, Reporter, validation_episodes
+from .run import best_validation, EvolutionState, Reporter, validation_episodes
 
 CHECKPOINT_FORMAT = 'fgnp-checkpoint'
 CHECKPOINT_VERSION = 1
@@ -159,7 +159,7 @@ def best_genome(config, state):
     best = dict(state.best['genome'])
     best['provenance'] = {
         'fitness': state.best['fitness'], 'breakdown': state.best['breakdown'],
-        'validation_fitness': state.best.get('validation', state.best['fitness']),
+        'validation_fitness': best_validation(state.best),
         'validation_episodes': len(validation_episodes(config)),
         'generation': state.best['generation'], 'seed': config['seed'],
         'config_hash': config_hash(config), 'wall_contacts': state.best['wall_contacts'],

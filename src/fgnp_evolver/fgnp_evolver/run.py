@@ -98,6 +98,11 @@ class Reporter:
         """Close after the last generation."""
 
 
+def best_validation(best):
+    """Return the validation mean of a `state.best` (a run without validation: its fitness)."""
+    return best.get('validation', best['fitness'])
+
+
 def validation_episodes(config):
     """Return the run's validation episodes (the same every generation), maybe none."""
     validation = config.get('validation', {})
@@ -151,9 +156,7 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
             chosen, chosen_validation = candidates[pick], checked[pick].fitness
         else:
             chosen, chosen_validation = order[0], top.fitness
-        best_validation = state.best.get('validation', state.best['fitness']) \
-            if state.best else None
-        if state.best is None or chosen_validation > best_validation:
+        if state.best is None or chosen_validation > best_validation(state.best):
             state.best = {'genome': population[chosen], 'generation': g,
                           'validation': chosen_validation, **score_dict(scores[chosen])}
             state.stagnant = 0
@@ -165,7 +168,7 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
                'best_ever_fitness': max(top.fitness, state.history[-1]['best_ever_fitness'])
                if state.history else top.fitness,
                'validation_fitness': chosen_validation,
-               'best_validation_fitness': state.best.get('validation', state.best['fitness']),
+               'best_validation_fitness': best_validation(state.best),
                'evaluations': state.evaluations,
                'elapsed_s': round(elapsed, 3)}
         state.history.append(row)
