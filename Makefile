@@ -6,7 +6,7 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build evolve experiment test fuzz soak bench lint lock clean
+.PHONY: all setup build evolve evolve-orbit experiment test fuzz soak bench lint lock clean
 
 all: build
 
@@ -21,6 +21,12 @@ build: setup
 # Extra options: make evolve ARGS="--generations 10 --out runs/mine"
 evolve: build
 	@$(ENV) && ros2 run fgnp_evolver evolve $(ARGS)
+
+# The orbit variant (not the paper's system): the paper's node types plus an orbit node and a
+# ball-distance judgement (config/evolve_orbit.yaml of fgnp_evolver).
+evolve-orbit: build
+	@$(ENV) && ros2 run fgnp_evolver evolve \
+		--config src/fgnp_evolver/config/evolve_orbit.yaml $(ARGS)
 
 # The committed results: every arm and seed of config/experiments/paper.yaml into
 # results/paper (resumable: run it again after an interruption).

@@ -13,6 +13,9 @@ import numpy as np
 import pytest
 
 
+EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit')
+
+
 def tiny_config():
     from ament_index_python.packages import get_package_share_directory
     return os.path.join(get_package_share_directory('fgnp_evolver'), 'config', 'experiments',
@@ -46,7 +49,7 @@ def test_every_output_file_is_produced(results):
                  'best_graph.png', 'best.json', 'experiment.yaml',
                  'showcase_bag/metadata.yaml'):
         assert (out / name).is_file(), name
-    for arm in ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl'):
+    for arm in EVOLVING:
         for seed in (0, 1):
             for name in ('history.csv', 'best.json', 'held_out.json'):
                 assert (out / arm / f'seed_{seed}' / name).is_file()
@@ -60,7 +63,7 @@ def test_the_tables_equal_what_the_per_run_files_give(results):
     out = where / 'results'
     summary = json.loads((out / 'summary.json').read_text())
     markdown = (out / 'summary.md').read_text()
-    for arm in ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl'):
+    for arm in EVOLVING:
         runs = [json.loads((out / arm / f'seed_{s}' / 'held_out.json').read_text())
                 for s in (0, 1)]
         fitness = [r['held_out']['fitness'] for r in runs]
@@ -69,8 +72,13 @@ def test_the_tables_equal_what_the_per_run_files_give(results):
         assert stats['std'] == pytest.approx(np.std(fitness))
         assert (stats['min'], stats['max']) == (min(fitness), max(fitness))
         assert f'{np.mean(fitness):.1f} ({np.std(fitness):.1f})' in markdown
-        contacts = [r['held_out']['wall_contacts'] for r in runs]
-        assert summary['arms'][arm]['held_out_wall_contacts']['mean'] == np.mean(contacts)
+        for figure in ('wall_contacts', 'wall_share', 'mean_distance', 'near_share',
+                       'speed_share'):
+            values = [r['held_out'][figure] for r in runs]
+            assert summary['arms'][arm][f'held_out_{figure}']['mean'] == \
+                pytest.approx(np.mean(values))
+        share = np.mean([r['held_out']['speed_share'] for r in runs])
+        assert f'| {100 * share:.1f} % |' in markdown.split(f'| {arm} |')[1].split('\n')[0]
     from scipy.stats import mannwhitneyu
     a = [json.loads((out / 'gnp_fuzzy_rl' / f'seed_{s}' / 'held_out.json').read_text())
          ['held_out']['fitness'] for s in (0, 1)]
@@ -94,12 +102,25 @@ def test_the_tables_equal_what_the_per_run_files_give(results):
     assert summary['claims']['claim_1_fitness_4000'] == (best >= 4000)
 
 
+def test_the_orbit_variant_evolves_the_paper_nodes_with_its_own_added(results):
+    where, _ = results
+    out = where / 'results'
+    for seed in (0, 1):
+        variant = genomes.load(out / 'gnp_orbit' / f'seed_{seed}' / 'best.json')
+        paper = genomes.load(out / 'gnp_fuzzy_rl' / f'seed_{seed}' / 'best.json')
+        variant_types = {node['type'] for node in variant['nodes']}
+        paper_types = {node['type'] for node in paper['nodes']}
+        assert paper_types | {'orbit', 'ball_distance'} == variant_types
+        assert 'ball_distance' in variant['judgement_sets']
+        assert 'ball_distance' not in paper['judgement_sets']
+
+
 def test_rerunning_skips_finished_runs_and_the_same_seeds_give_the_same_files(results):
     where, _ = results
     before = digests(where / 'results')
     again = experiment(where / 'results', where / 'work', where)
     assert again.returncode == 0, again.stderr
-    assert again.stdout.count('done before') == 4
+    assert again.stdout.count('done before') == 2 * len(EVOLVING)
     assert digests(where / 'results') == before
     fresh = experiment(where / 'fresh', where / 'fresh_work', where)
     assert fresh.returncode == 0, fresh.stderr
@@ -137,3 +158,16 @@ def test_a_bad_experiment_config_is_one_line(tmp_path):
                             timeout=120)
     assert result.returncode == 2
     assert 'seeds' in result.stderr and 'Traceback' not in result.stderr
+
+
+@pytest.mark.parametrize('name, message', [('nope.yaml', 'no shipped evolve config'),
+                                           ('../evolve.yaml', 'file name only')])
+def test_an_arm_naming_a_config_that_is_not_shipped_is_one_line(tmp_path, name, message):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('name: x\nseeds: [0]\nheld_out: {seed: 1, episodes: 1, steps: 1}\n'
+                   f'arms: {{a: {{kind: evolve, genome: genome.yaml, config: {name!r}}}}}\n')
+    result = subprocess.run(['ros2', 'run', 'fgnp_evolver', 'experiment', '--config',
+                             str(bad), '--out', str(tmp_path / 'out')], capture_output=True,
+                            text=True, cwd=tmp_path, timeout=120)
+    assert result.returncode == 2, result.stderr
+    assert message in result.stderr and 'Traceback' not in result.stderr

@@ -270,6 +270,7 @@ def random_genome(instances, rng, time_range=(1, 5), **settings):
 
     Node ids are 0 (start) then 1.. in the order of `instances`; every connection goes to a
     uniformly drawn non-start node; execution times are drawn from `time_range` (inclusive).
+    A judgement type without sets in `settings` gets its type's `default_sets`.
     `settings` are passed to `empty_genome`. Draws come from the numpy Generator `rng` only.
     """
     document = empty_genome(**settings)
@@ -285,7 +286,11 @@ def random_genome(instances, rng, time_range=(1, 5), **settings):
         cls = node_types.node_class(kind)
         node = {'id': node_id, 'type': kind}
         if issubclass(cls, node_types.JudgementNode):
-            branches = cls.branch_count(document['judgement_sets'])
+            sets = document['judgement_sets']
+            if kind not in sets and getattr(cls, 'default_sets', None):
+                sets[kind] = [{'name': name, 'points': list(points)}
+                              for name, points in cls.default_sets]
+            branches = cls.branch_count(sets)
             node['branches'] = rng.integers(1, count, size=branches).tolist()
         else:
             node['time'] = int(rng.integers(low, high + 1))

@@ -56,7 +56,7 @@ class Program:
                 for name, type_sets in genome['judgement_sets'].items()}
         self.context = node_types.NodeContext(
             tuple(genome['speed_levels']), tuple(genome['speed_thresholds']), sets,
-            fuzzy_rl, bool(learn), float(epsilon))
+            fuzzy_rl, bool(learn), float(epsilon), self.steering_gain, {})
         nodes = genome['nodes']
         self.ids = [node['id'] for node in nodes]
         self.types = [node['type'] for node in nodes]

@@ -98,6 +98,13 @@ def default_config_path():
     return os.path.join(os.path.dirname(os.path.dirname(__file__)), 'config', 'evolve.yaml')
 
 
+def shipped_config_path(name):
+    """Return the path of a shipped evolve config by file name (beside config/evolve.yaml)."""
+    if os.path.basename(name) != name:
+        raise ConfigError(f'{name!r}: name a shipped config by its file name only')
+    return os.path.join(os.path.dirname(default_config_path()), name)
+
+
 def load_config(path=None):
     """Read a config file (default: the shipped one); raise ConfigError."""
     path = path or default_config_path()

@@ -31,10 +31,11 @@ import numpy as np
 import yaml
 
 from . import baselines
-from .config import ConfigError, load_config, merge, read_yaml_mapping, validate
+from .config import (ConfigError, default_config_path, load_config, merge, read_yaml_mapping,
+                     shipped_config_path, validate)
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
 from .evaluation.local import LocalEvaluator
-from .fitness import FitnessConfig, mean_score
+from .fitness import BEHAVIOUR_FIGURES, FitnessConfig, mean_score
 from .outputs import load_checkpoint, prepare, RunDirectoryReporter
 from .run import evolve, Reporter, score_dict
 from .signals import interrupt_on_sigterm, INTERRUPTED
@@ -57,6 +58,9 @@ def load_experiment(path):
     for name, arm in config['arms'].items():
         if not isinstance(arm, dict) or arm.get('kind') not in KINDS:
             raise ConfigError(f'{path}: arms.{name}.kind must be one of {", ".join(KINDS)}')
+        if 'config' in arm and not os.path.isfile(shipped_config_path(arm['config'])):
+            raise ConfigError(f'{path}: arms.{name}.config: no shipped evolve config '
+                              f"{arm['config']!r} in {os.path.dirname(default_config_path())}")
     held = config['held_out']
     for key in ('seed', 'episodes', 'steps'):
         if not isinstance(held.get(key), int) or held[key] < (0 if key == 'seed' else 1):
@@ -81,6 +85,9 @@ def run_config(experiment, arm, seed):
         'instances': genome['instances'], 'time_range': genome['time_range'],
         'fuzzy_rl_model': genome.get('fuzzy_rl_model', genomes.DEFAULT_MODEL)}})
     config['genome']['instances'] = genome['instances']  # replace, do not merge the types
+    if 'config' in arm:
+        # A variant: a shipped partial evolve config on top (its node types are added).
+        config = merge(config, read_yaml_mapping(shipped_config_path(arm['config'])))
     return validate(config, f"arm {arm['genome']}, seed {seed}")
 
 
@@ -211,11 +218,11 @@ class Experiment:
         arms = self.config['arms']
         evolving = [(n, a) for n, a in arms.items() if a['kind'] == 'evolve']
         total = len(evolving) * len(self.config['seeds'])
-        runs = {}
+        runs = {name: [] for name, _ in evolving}
         index = 0
-        for name, arm in evolving:
-            runs[name] = []
-            for seed in self.config['seeds']:
+        # Seed by seed, every arm: an unfinished experiment has every arm at its first seeds.
+        for seed in self.config['seeds']:
+            for name, arm in evolving:
                 index += 1
                 summary = self.run_arm_seed(name, arm, seed, index, total)
                 history = os.path.join(self.results, name, f'seed_{seed}', 'history.csv')
@@ -288,6 +295,12 @@ def compare(first, second):
             'cliffs_delta': float(delta), 'n': [len(first), len(second)]}
 
 
+def held_out_stats(scores):
+    """Return {held_out_<figure>: statistics over runs} of fitness and every behaviour figure."""
+    return {f'held_out_{key}': _stats([score[key] for score in scores])
+            for key in ('fitness',) + BEHAVIOUR_FIGURES if all(key in s for s in scores)}
+
+
 def aggregate(config, runs, fixed):
     """Return the summary: per arm statistics, the tests between arms, the claims."""
     arms = {}
@@ -295,10 +308,7 @@ def aggregate(config, runs, fixed):
         held = [r['held_out'] for r in results]
         arms[name] = {
             'kind': 'evolve', 'seeds': [r['seed'] for r in results],
-            'held_out_fitness': _stats([h['fitness'] for h in held]),
-            'held_out_wall_contacts': _stats([h['wall_contacts'] for h in held]),
-            'held_out_mean_distance': _stats([h['mean_distance'] for h in held]),
-            'held_out_near_share': _stats([h['near_share'] for h in held]),
+            **held_out_stats(held),
             'training_best_fitness': _stats([r['training_best_fitness'] for r in results]),
             'convergence_generation': _stats([r['convergence_generation'] for r in results]),
             'training_mean_generation_best': _stats(
@@ -306,11 +316,7 @@ def aggregate(config, runs, fixed):
         }
     for name, result in fixed.items():
         held = result['held_out']
-        arms[name] = {'kind': config['arms'][name]['kind'],
-                      'held_out_fitness': _stats([held['fitness']]),
-                      'held_out_wall_contacts': _stats([held['wall_contacts']]),
-                      'held_out_mean_distance': _stats([held['mean_distance']]),
-                      'held_out_near_share': _stats([held['near_share']])}
+        arms[name] = {'kind': config['arms'][name]['kind'], **held_out_stats([held])}
     names = list(runs)
     tests, training_tests = {}, {}
     for i, a in enumerate(names):
@@ -358,15 +364,21 @@ def summary_markdown(summary):
              f"{summary['held_out']['episodes']} held-out episodes of "
              f"{summary['held_out']['steps']} steps (Algorithm 1; mean per episode).", '',
              '| arm | runs | held-out fitness mean (std) [min, max] | wall contacts per run '
-             '| mean distance (m) | steps within 10 cm |',
-             '| --- | ---: | ---: | ---: | ---: | ---: |']
+             '| steps within 15 cm of a wall | mean distance (m) | steps within 10 cm '
+             '| speed matched |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |']
     for name, arm in summary['arms'].items():
         f = arm['held_out_fitness']
+
+        def share(key):
+            # Summaries written before the figure existed lack it.
+            return f"{100 * arm[key]['mean']:.1f} %" if key in arm else '-'
         lines.append(f"| {name} | {f['n']} | {f['mean']:.1f} ({f['std']:.1f}) "
                      f"[{f['min']:.1f}, {f['max']:.1f}] "
                      f"| {arm['held_out_wall_contacts']['mean']:.1f} "
+                     f"| {share('held_out_wall_share')} "
                      f"| {arm['held_out_mean_distance']['mean']:.3f} "
-                     f"| {100 * arm['held_out_near_share']['mean']:.1f} % |")
+                     f"| {share('held_out_near_share')} | {share('held_out_speed_share')} |")
     training = {name: arm['training_mean_generation_best']
                 for name, arm in summary['arms'].items() if arm['kind'] == 'evolve'}
     if training:

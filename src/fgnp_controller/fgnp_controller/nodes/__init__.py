@@ -45,6 +45,8 @@ class NodeContext(NamedTuple):
     fuzzy_rl: object  # the Fuzzy-RL model (fgnp_controller.fql.FuzzyQModel)
     learn: bool  # online learning during the episode
     epsilon: float  # exploration rate of learning nodes
+    steering_gain: float = 10.0  # 1/s: turn rate (rad/s) = steering angle (rad) x gain
+    shared: dict = None  # state the nodes of one individual share, by name (None: none)
 
 
 class JudgementNode:

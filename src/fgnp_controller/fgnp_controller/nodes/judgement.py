@@ -1,4 +1,4 @@
-"""Built-in judgement node types: the ball's angle (fuzzy) and the nearest wall (crisp)."""
+"""Built-in judgement node types: the ball's angle and distance (fuzzy), the nearest wall."""
 
 from fgnp_sim.observation import WALL_NAMES
 
@@ -6,15 +6,17 @@ from . import JudgementNode
 from ..fuzzy import membership
 
 
-class BallAngle(JudgementNode):
+class FuzzyJudgement(JudgementNode):
     """
-    Judge `angle_to_ball` (rad) with the genome's fuzzy sets, one branch per set.
+    Judge one observed quantity with the genome's fuzzy sets of the type, one branch per set.
 
     The branch is drawn with probability equal to the normalised membership degree (Sendari
-    et al.); with sampling off, the largest degree wins (the first of equals).
+    et al.); with sampling off, the largest degree wins (the first of equals). Subclasses set
+    `type_name` and `quantity`, the Observation field judged.
     """
 
-    type_name = 'ball_angle'
+    quantity = None
+    default_sets = None  # [(name, (a, b, c))] in the judged unit, for genomes that lack sets
 
     def __init__(self, params, context):
         """Take the fuzzy sets for this type from the context."""
@@ -27,8 +29,8 @@ class BallAngle(JudgementNode):
         return len(judgement_sets.get(cls.type_name, ()))
 
     def choose(self, observation, uniform, sample):
-        """Draw (or pick the largest) branch by membership of angle_to_ball."""
-        x = observation.angle_to_ball
+        """Draw (or pick the largest) branch by membership of the judged quantity."""
+        x = getattr(observation, self.quantity)
         degrees = [membership(a, b, c, x) for a, b, c in self.sets]
         total = sum(degrees)
         if total <= 0.0:
@@ -43,6 +45,27 @@ class BallAngle(JudgementNode):
             if threshold < cumulative:
                 return index
         return len(degrees) - 1  # rounding at the top end
+
+
+class BallAngle(FuzzyJudgement):
+    """Judge `angle_to_ball` (rad): the paper's five sets (genome.DEFAULT_JUDGEMENT_SETS)."""
+
+    type_name = 'ball_angle'
+    quantity = 'angle_to_ball'
+
+
+class BallDistance(FuzzyJudgement):
+    """
+    Judge `distance_to_ball` (m): near, middle, far (not one of the paper's node types).
+
+    A node type of the shadowing variant (config/genome_shadow.yaml): it lets the GNP switch
+    between approaching the ball and circling it.
+    """
+
+    type_name = 'ball_distance'
+    quantity = 'distance_to_ball'
+    default_sets = (('near', (0.0, 0.0, 0.20)), ('middle', (0.0, 0.20, 0.50)),
+                    ('far', (0.20, 0.50, 0.50)))
 
 
 class NearestWall(JudgementNode):
@@ -60,4 +83,4 @@ class NearestWall(JudgementNode):
         return observation.nearest_wall
 
 
-TYPES = (BallAngle, NearestWall)
+TYPES = (BallAngle, BallDistance, NearestWall)

@@ -2,8 +2,8 @@
 Built-in processing node types.
 
 Six from the paper (the four wall-avoidance action generators, the speed rule and the
-pre-trained Fuzzy-RL pursuit system) and three simple steering actions for the ablation
-"GNP without the Fuzzy-RL node".
+pre-trained Fuzzy-RL pursuit system), three simple steering actions for the ablation
+"GNP without the Fuzzy-RL node", and the orbit of the shadowing variant (not the paper's).
 """
 
 import math
@@ -11,6 +11,7 @@ import math
 from fgnp_sim.observation import EAST, NORTH, SOUTH, WALL_DIRECTIONS, WEST, wrap_angle
 
 from . import CommandChange, NO_CHANGE, ProcessingNode
+from ..shadowing import Shadowing
 
 _NUMBER = {'type': 'number', 'minimum': -1000, 'maximum': 1000}
 
@@ -181,5 +182,36 @@ class GoStraight(Steer):
     type_name = 'go_straight'
 
 
+class OrbitBall(ProcessingNode):
+    """
+    Shadow the ball: approach it, circle it at 8.5 cm and keep off the walls.
+
+    `shadowing.Shadowing`, the behaviour of arm (d) as a pre-built system the GNP can call,
+    as it calls the Fuzzy-RL node: it sets the speed (S4, S3, then S1 within 0.4 m of the
+    ball; 0 while it stops or turns on the spot) and the steering. A node type of the orbit
+    variant (config/evolve_orbit.yaml), not one of the paper's. Every instance in an
+    individual shares one orbit (its direction).
+    """
+
+    type_name = 'orbit'
+
+    def __init__(self, params, context):
+        """Bind the individual's shared shadowing system."""
+        super().__init__(params, context)
+        shared = context.shared if context.shared is not None else {}
+        self.system = shared.setdefault(self.type_name, Shadowing(context.speed_levels))
+        self.orbit = self.system.orbit
+        self.gain = context.steering_gain
+
+    def reset(self, rng):
+        """Start an episode: the orbit's direction is chosen anew."""
+        self.system.reset()
+
+    def act(self, observation):
+        """Shadow: the speed, and the steering angle for the wanted turn rate."""
+        speed, turn = self.system.step(observation)
+        return CommandChange(speed=speed, steering=turn / self.gain)
+
+
 PAPER_TYPES = (AvoidNorth, AvoidEast, AvoidSouth, AvoidWest, Speed, FuzzyRL)
-TYPES = PAPER_TYPES + (TurnLeft, TurnRight, GoStraight)
+TYPES = PAPER_TYPES + (TurnLeft, TurnRight, GoStraight, OrbitBall)

@@ -17,7 +17,11 @@ arms:
   gnp_no_fuzzy_rl:           # (b) the same GNP with steering actions in place of Fuzzy-RL
     kind: evolve
     genome: genome_no_fuzzy_rl.yaml
+  gnp_orbit:                 # variant, not the paper's: (a)'s nodes plus orbit and ball_distance
+    kind: evolve
+    genome: genome.yaml
+    config: evolve_orbit.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
-  hand_written:              # (d) pursuit with wall avoidance by explicit rules
+  hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
     kind: rules

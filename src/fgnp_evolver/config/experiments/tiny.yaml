@@ -23,3 +23,7 @@ arms:
   gnp_no_fuzzy_rl:
     kind: evolve
     genome: genome_no_fuzzy_rl.yaml
+  gnp_orbit:
+    kind: evolve
+    genome: genome.yaml
+    config: evolve_orbit.yaml
