@@ -41,7 +41,7 @@ test: build
 # it prints how many cases each target tried. ARGS="-k huge" picks targets.
 fuzz: build
 	@$(ENV) && FGNP_FUZZ=full ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST \
-		python -m pytest tests/test_fuzz.py -p no:cacheprovider -q --timeout 0 \
+		python -m pytest tests/test_fuzz.py tests/test_fuzz_inputs.py -p no:cacheprovider -q --timeout 0 \
 		--hypothesis-show-statistics --durations 0 $(ARGS)
 
 # Four worker pairs playing episodes for ten minutes: losses, failed calls, memory.

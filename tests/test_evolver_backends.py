@@ -101,6 +101,38 @@ def test_a_dropped_world_state_is_detected_and_the_episode_re_run(
     assert scores[0].fitness == pytest.approx(local_scores[0].fitness, rel=1e-9)
 
 
+LONG_FIELD = {'field_length': 2.2, 'field_width': 1.1}
+
+
+def test_the_ros_backend_scores_on_the_field_its_pairs_run_as_local_does(ros_evaluator):
+    from fgnp_evolver.evaluation import BackendError
+    from fgnp_evolver.evolver_node import EvolverNode, RosEvaluator
+    settings = EvaluationSettings(world=LONG_FIELD)
+    with LocalEvaluator(1) as evaluator:
+        local = evaluator.evaluate(sample_genomes(2), EPISODES, settings)
+        default = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
+    assert [s.fitness for s in local] != [s.fitness for s in default]  # the field matters
+    node = EvolverNode(namespace='/t_field')
+    try:
+        # The module's pairs run the default field: refused for a run on the long one.
+        with pytest.raises(BackendError, match='field_length 1.5 .the run: 2.2.'):
+            RosEvaluator(node, workers=2, prefix='fgnp_tb', world=LONG_FIELD,
+                         discovery_timeout=30.0)
+        evaluator = RosEvaluator(node, workers=1, spawn=True, episode_timeout=30.0,
+                                 prefix='fgnp_tfield', world=LONG_FIELD)
+        try:
+            ros = evaluator.evaluate(sample_genomes(2), EPISODES, settings)
+            with pytest.raises(BackendError, match='another world'):
+                evaluator.evaluate(sample_genomes(1), EPISODES, SETTINGS)
+        finally:
+            evaluator.close()
+    finally:
+        node.destroy_node()
+    for ros_score, local_score in zip(ros, local):
+        assert ros_score.fitness == pytest.approx(local_score.fitness, rel=1e-9, abs=1e-9)
+        assert ros_score.wall_contacts == local_score.wall_contacts
+
+
 def test_evolve_with_the_ros_backend_and_spawned_workers(tmp_path, processes):
     context = rclpy.Context()  # apart from the module's: its evaluator is still up
     rclpy.init(context=context)

@@ -2,8 +2,9 @@
 Bad input, fuzzed with hypothesis: each gets a clear error, nothing crashes, nothing corrupts.
 
 Targets: genome documents (text and through ~/load_genome over DDS), cmd_vel values, reset
-poses (core and over DDS), evolve configs, evolve command lines. `make test` runs a sample;
-`make fuzz` runs 10,000 or more cases per target (see fuzz_profiles.py).
+poses (core and over DDS), run-time parameter changes followed by resets (over DDS), evolve
+configs, evolve command lines; test_fuzz_inputs.py has the file and number classes. `make
+test` runs a sample; `make fuzz` runs 10,000 or more cases per target (see fuzz_profiles.py).
 """
 
 import copy
@@ -17,12 +18,14 @@ from fgnp_controller.controller_node import ControllerNode
 from fgnp_evolver.config import ConfigError, load_config, merge, validate
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
+from fgnp_sim.parameters import NODE_SETTINGS, WORLD_SETTINGS
 from fgnp_sim.sim_node import SimNode, world_state_qos
 from fgnp_sim.world import Pose, ResetError, World
 import fuzz_profiles  # noqa: F401 (loads the hypothesis profile)
 from geometry_msgs.msg import Pose2D, Twist
 from hypothesis import given, strategies as st
 import pytest
+from rcl_interfaces.srv import SetParameters
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
@@ -192,6 +195,7 @@ class Rig:
         self.cmd = self.node.create_publisher(Twist, 'cmd_vel', 100)
         self.load = self.node.create_client(LoadGenome, 'controller/load_genome')
         self.reset = self.node.create_client(ResetEpisode, 'sim/reset')
+        self.parameters = self.node.create_client(SetParameters, 'sim/set_parameters')
 
     def call(self, client, request):
         deadline = time.monotonic() + 30
@@ -259,3 +263,56 @@ def test_cmd_vel_with_any_values_keeps_the_simulator_finite(rig, linear, angular
         values = (state.robot.x, state.robot.y, state.command.linear.x,
                   state.command.angular.z)
         assert all(math.isfinite(v) for v in values)
+
+
+SETTINGS = WORLD_SETTINGS + NODE_SETTINGS
+
+
+@st.composite
+def parameter_changes(draw):
+    # In range (the dangerous ones: a valid world in which no reset can succeed), at the
+    # ends, out of range, of another type.
+    changes = []
+    for setting in draw(st.lists(st.sampled_from(SETTINGS), min_size=1, max_size=3,
+                                 unique_by=lambda s: s.name)):
+        if setting.choices:
+            value = draw(st.sampled_from(setting.choices) | st.text(max_size=8))
+        elif isinstance(setting.default, bool):
+            value = draw(st.booleans() | st.integers(-2, 2))
+        elif setting.integer:
+            value = draw(st.integers(int(setting.low), min(int(setting.high), 200)) |
+                         st.integers(-2 ** 63, 2 ** 63 - 1))
+        else:
+            value = draw(st.floats(setting.low, setting.high) |
+                         st.sampled_from([setting.low, setting.high]) | NUMBERS |
+                         st.text(max_size=4))
+        changes.append(Parameter(setting.name, value=value))
+    return changes
+
+
+@given(parameter_changes(), st.integers(0, 2 ** 32), st.booleans())
+def test_parameter_changes_then_resets_leave_the_simulator_serving(rig, changes, seed, again):
+    before = rig.call(rig.reset, ResetEpisode.Request(episode=3, seed=5, max_steps=0))
+    assert before.success
+    saved = [rig.sim.get_parameter(s.name) for s in SETTINGS if not s.read_only]
+    # Over the parameter service, as `ros2 param set` sends them.
+    rig.call(rig.parameters, SetParameters.Request(
+        parameters=[change.to_parameter_msg() for change in changes]))
+    reply = rig.call(rig.reset, ResetEpisode.Request(episode=4, seed=seed, max_steps=0))
+    assert reply.success or reply.message
+    if again:
+        reply = rig.call(rig.reset, ResetEpisode.Request(episode=4, seed=seed + 1))
+        assert reply.success or reply.message
+    # A command steps whichever episode is current: the new one, or the one before it when
+    # every reset was refused (a refused reset leaves the node as it was).
+    start = len(rig.states)
+    msg = Twist()
+    msg.linear.x, msg.angular.z = 0.5, 1.0
+    rig.cmd.publish(msg)
+    deadline = time.monotonic() + 30
+    while not any(s.episode in (3, 4) and s.step >= 1 for s in rig.states[start:]):
+        assert time.monotonic() < deadline, 'no state after the command'
+        rig.executor.spin_once(timeout_sec=0.02)
+    assert all(math.isfinite(v) for s in rig.states[start:]
+               for v in (s.robot.x, s.robot.y, s.ball.x, s.ball.y))
+    assert all(result.successful for result in rig.sim.set_parameters(saved))

@@ -22,7 +22,7 @@ import sys
 from fgnp_msgs.msg import ActiveNode, WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
 from fgnp_sim.observation import observe
-from fgnp_sim.parameters import Setting
+from fgnp_sim.parameters import Setting, world_setting
 from fgnp_sim.recorder import Recorder
 from fgnp_sim.ros_main import spin_node
 from fgnp_sim.ros_parameters import applying_callback, declare_settings, validating_callback
@@ -51,10 +51,8 @@ SETTINGS = (
             '(a change applies to the genomes loaded after it).', choices=(SAMPLE, MAX)),
     Setting('max_angular_speed', 20.0, 'rad/s', 'Turn-rate limit of the commands (a change '
             'applies to the genomes loaded after it).', low=0.01, high=200.0),
-    Setting('field_length', 1.5, 'm', 'Field length, for the wall observations.',
-            low=0.5, high=10.0),
-    Setting('field_width', 1.3, 'm', 'Field width, for the wall observations.',
-            low=0.5, high=10.0),
+    world_setting('field_length', 'Field length, for the wall observations.'),
+    world_setting('field_width', 'Field width, for the wall observations.'),
     Setting('save_model', '', '', 'Write the online-learned Fuzzy-RL model here after '
             'every episode; empty: do not.'),
     Setting('record', '', '', 'Record the default topics of this namespace into a new '

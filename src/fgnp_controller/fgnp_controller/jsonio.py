@@ -92,7 +92,10 @@ def read_limited(path, limit, error=JsonError):
     it may never end.
     """
     try:
-        with open(path, 'rb') as stream:
+        # Non-blocking open: opening a pipe with no writer would otherwise wait for ever;
+        # the flag changes nothing for the regular file that is read.
+        descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+        with os.fdopen(descriptor, 'rb') as stream:
             if not stat.S_ISREG(os.fstat(stream.fileno()).st_mode):
                 raise error(f'{path}: not a regular file')
             data = stream.read(limit + 1)

@@ -53,6 +53,9 @@ SCHEMA = {
                            'minItems': 2, 'maxItems': 2},
             'fuzzy_rl_model': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,100}$'},
             'steering_gain': dict(_NUM, exclusiveMinimum=0, maximum=1000)}},
+        # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
+        # in; absent or empty: its defaults. Checked against WorldConfig in validate().
+        'world': {'type': 'object'},
         'fitness': {'type': 'object', 'additionalProperties': False, 'properties': {
             'speed_levels': _numbers(4),
             'ball_distances_cm': _numbers(3, 0),
@@ -181,12 +184,38 @@ def validate(config, source='config'):
         problem = instances_problem(instances)
         if problem:
             raise ConfigError(f'{source}: genome.instances: {problem}')
+    problem = world_problem(config.get('world', {}))
+    if problem:
+        raise ConfigError(f'{source}: world: {problem}')
     from .fitness import FitnessConfig
     try:
         FitnessConfig(**config.get('fitness', {}))
     except (TypeError, ValueError) as error:
         raise ConfigError(f'{source}: {error}') from None
     return config
+
+
+def world_problem(world):
+    """Say why a `world` mapping is not a valid WorldConfig, or None."""
+    from dataclasses import fields
+    from fgnp_sim.parameters import WorldConfig
+    types = {item.name: item.type for item in fields(WorldConfig)}
+    unknown = sorted(set(world) - set(types))
+    if unknown:
+        return f"unknown setting {unknown[0]!r} (known: {', '.join(sorted(types))})"
+    for name, value in world.items():
+        wanted = types[name]
+        if wanted in (float, int):
+            # YAML gives 2 for 2.0: a whole number is a fine float, a bool never a number.
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                return f'{name}: a number, got {value!r}'
+        elif not isinstance(value, wanted):
+            return f'{name}: a {wanted.__name__}, got {value!r}'
+    try:
+        WorldConfig.from_mapping(world)
+    except (TypeError, ValueError, OverflowError) as error:
+        return str(error)
+    return None
 
 
 def instances_problem(instances):

@@ -86,7 +86,7 @@ def make_evaluator(config, args, node):
     ros = config.get('ros', {})
     return RosEvaluator(node, ros.get('workers', 2), spawn=args.spawn_workers is not None,
                         episode_timeout=ros.get('episode_timeout', 60.0),
-                        max_reruns=ros.get('max_reruns', 5))
+                        max_reruns=ros.get('max_reruns', 5), world=config.get('world', {}))
 
 
 def record_best(config, best, directory):

@@ -13,6 +13,7 @@ backend. A missing step (a gap) or no progress within the time-out re-runs the e
 another pair when there is one) and is counted.
 """
 
+from dataclasses import fields
 import hashlib
 import json
 import os
@@ -23,15 +24,18 @@ import time
 
 from fgnp_msgs.msg import GenerationStats, WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
+from fgnp_sim.parameters import WorldConfig
 from fgnp_sim.ros_main import fast_executor
 from fgnp_sim.sim_node import world_state_qos
 from fgnp_sim.world import World
+from rcl_interfaces.srv import GetParameters
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.parameter import parameter_value_to_python
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
-from .evaluation import Evaluator
+from .evaluation import BackendError, Evaluator
 from .fitness import mean_score, score_episode
 from .run import Reporter
 from .signals import check_interrupt, deferred
@@ -39,6 +43,22 @@ from .signals import check_interrupt, deferred
 WORKER_PREFIX = 'fgnp_w'
 START_TIMEOUT = 10.0  # s from the reset's reply to the step-0 state before a re-run
 _EPISODE_LIMIT = 2 ** 32
+
+
+FIELD_SIZE = ('field_length', 'field_width')  # what the controller needs of the world
+
+
+_WORLD_TYPES = {item.name: item.type for item in fields(WorldConfig)}
+
+
+def _parameter_text(name, value):
+    # A ROS parameter on the command line is YAML: booleans in lower case, and a float
+    # setting written as a float (an integer there would be refused as the wrong type).
+    if isinstance(value, bool):
+        return str(value).lower()
+    if _WORLD_TYPES.get(name) in (float, 'float'):
+        return repr(float(value))
+    return str(value)
 
 
 def genome_sha256(genome):
@@ -201,8 +221,16 @@ class RosEvaluator(Evaluator):
     """Episodes over services on worker pairs; fitness from the world_state stream."""
 
     def __init__(self, node, workers=2, spawn=False, episode_timeout=60.0, max_reruns=5,
-                 prefix=WORKER_PREFIX, discovery_timeout=60.0, logger=None):
-        """Spawn `workers` pairs (spawn=True), or find the running `/<prefix>K` pairs."""
+                 prefix=WORKER_PREFIX, discovery_timeout=60.0, logger=None, world=None):
+        """
+        Spawn `workers` pairs (spawn=True), or find the running `/<prefix>K` pairs.
+
+        `world`: the run's WorldConfig values (the config's `world`; empty: the defaults).
+        Spawned pairs are started with them; every pair's simulator and controller are
+        asked for theirs, and a pair that runs another world is refused (BackendError).
+        """
+        self.world_values = dict(world or {})
+        self.world_config = WorldConfig.from_mapping(self.world_values)
         self.node = node
         self.executor = fast_executor(context=node.context)
         self.executor.add_node(node)
@@ -212,7 +240,7 @@ class RosEvaluator(Evaluator):
         self.children = {}
         self.reruns = 0
         self.next_episode = int.from_bytes(os.urandom(3), 'big')  # ids differ between runs
-        self.world = World()
+        self.world = World(self.world_config)  # the geometry the episodes are scored in
         self.logger = logger or node.get_logger()
         self.pairs = []
         try:
@@ -225,6 +253,8 @@ class RosEvaluator(Evaluator):
             self.pairs = [WorkerPair(node, ns) for ns in namespaces]
             self._wait(lambda: all(p.ready() for p in self.pairs), discovery_timeout,
                        'the worker pairs to answer')
+            for pair in self.pairs:
+                self._check_world(pair.namespace, discovery_timeout)
         except BaseException:
             # Interrupted (or failed) while the pairs start: nobody else holds the handles.
             self.close()
@@ -247,16 +277,49 @@ class RosEvaluator(Evaluator):
 
     # -- worker pairs ----------------------------------------------------------------------
 
+    def _parameters(self, node_path, names, timeout):
+        client = self.node.create_client(GetParameters, f'{node_path}/get_parameters')
+        try:
+            self._wait(client.service_is_ready, timeout, f'{node_path}/get_parameters')
+            future = client.call_async(GetParameters.Request(names=list(names)))
+            self._wait(future.done, timeout, f'the parameters of {node_path}')
+            values = future.result().values
+        finally:
+            self.node.destroy_client(client)
+        return {name: parameter_value_to_python(value) for name, value in zip(names, values)}
+
+    def _check_world(self, namespace, timeout):
+        """Refuse a pair whose simulator or controller runs another field than the run."""
+        wanted = self.world_config.as_dict()
+        running = self._parameters(f'{namespace}/sim', list(wanted), timeout)
+        running.update({f'controller {name}': value for name, value in self._parameters(
+            f'{namespace}/controller', FIELD_SIZE, timeout).items()})
+        differences = [f'{name} {running[name]!r} (the run: {wanted[name]!r})'
+                       for name in wanted if running[name] != wanted[name]]
+        differences += [f'{name} {running[name]!r} (the run: {wanted[name[11:]]!r})'
+                        for name in running if name.startswith('controller ') and
+                        running[name] != wanted[name[11:]]]
+        if differences:
+            raise BackendError(f'worker pair {namespace} runs another world: '
+                               f"{', '.join(differences)}; start its simulator and "
+                               "controller with the run's `world` values")
+
     def _spawn(self, namespace):
         common = ['--ros-args', '-r', f'__ns:={namespace}', '--log-level', 'warn']
+        world = [f'{name}:={_parameter_text(name, value)}'
+                 for name, value in sorted(self.world_values.items())]
+        field = [item for item in world if item.split(':=')[0] in FIELD_SIZE]
         # A SIGTERM between a fork and the handle it returns would lose that child: it is
         # held here and taken by the next _spin, once the caller keeps the handles.
         with deferred():
             sim = subprocess.Popen(['ros2', 'run', 'fgnp_sim', 'sim'] + common +
-                                   ['-p', 'mode:=lockstep', '-p', 'publish_clock:=false'],
+                                   ['-p', 'mode:=lockstep', '-p', 'publish_clock:=false'] +
+                                   [text for item in world for text in ('-p', item)],
                                    start_new_session=True)
             controller = subprocess.Popen(['ros2', 'run', 'fgnp_controller', 'run',
-                                           '--no-learn'] + common, start_new_session=True)
+                                           '--no-learn'] + common +
+                                          [text for item in field for text in ('-p', item)],
+                                          start_new_session=True)
         return [sim, controller]
 
     def _discover(self, workers, timeout):
@@ -307,6 +370,9 @@ class RosEvaluator(Evaluator):
             raise
 
     def _evaluate(self, genomes, episodes, settings):
+        if WorldConfig.from_mapping(settings.world) != self.world_config:
+            raise BackendError('the settings ask for another world than the worker pairs '
+                               'run: give the ros backend the same `world` values')
         texts = [json.dumps(genome) for genome in genomes]
         queue = [_Job(g, e, episode, settings.learn, settings.epsilon)
                  for g in range(len(genomes)) for e, episode in enumerate(episodes)]

@@ -18,6 +18,7 @@ from fgnp_controller import genome as genomes
 from fgnp_controller.jsonio import write_text_atomic
 from fgnp_sim.bag import read_episodes
 
+from .config import load_config
 from .evaluation import episodes_for, play_episodes, TEST_STREAM
 from .fitness import FitnessConfig, score_episode
 from .run import settings_from_config
@@ -84,11 +85,8 @@ def graph(args):
 
 def contact(args):
     """Replay the top 5 elites of a run on its first held-out episode and draw them."""
-    import yaml
-
     from .plots import contact_sheet
-    with open(os.path.join(args.run, 'config.yaml')) as stream:
-        config = yaml.safe_load(stream)
+    config = load_config(os.path.join(args.run, 'config.yaml'))
     episode = episodes_for(config['seed'], TEST_STREAM, 0, 1, config['steps'])
     settings = settings_from_config(config, test=True)
     panels = []

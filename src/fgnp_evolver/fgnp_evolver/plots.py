@@ -8,9 +8,11 @@ drawn: `trajectory_figure` (the paper's Fig. 4), `history_figure` (fitness curve
 """
 
 import csv
+import io
 import math
 import os
 
+from fgnp_controller.jsonio import read_limited
 from fgnp_controller.nodes import JudgementNode, node_class, START
 from fgnp_sim.observation import WALL_NAMES
 from fgnp_sim.world import STATE_INDEX
@@ -144,13 +146,22 @@ def write_animation(rows, path, half_length=0.75, half_width=0.65, every=4, fps=
     return len(frames)
 
 
+HISTORY_LIMIT = 64 * 1024 * 1024  # bytes: far above any run's history.csv
+
+
 def read_history(path):
     """Return a history.csv as {column: numpy array}."""
-    with open(path) as stream:
-        rows = list(csv.DictReader(stream))
+    data = read_limited(path, HISTORY_LIMIT, ValueError)
+    try:
+        rows = list(csv.DictReader(io.StringIO(data.decode('utf-8'))))
+    except (UnicodeDecodeError, csv.Error) as error:
+        raise ValueError(f'{path}: not a history.csv: {error}') from None
     if not rows:
         raise ValueError(f'{path} has no generations')
-    return {key: np.array([float(row[key]) for row in rows]) for key in rows[0]}
+    try:
+        return {key: np.array([float(row[key]) for row in rows]) for key in rows[0]}
+    except (TypeError, ValueError) as error:
+        raise ValueError(f'{path}: not a history.csv of numbers: {error}') from None
 
 
 def history_figure(paths, labels=None):

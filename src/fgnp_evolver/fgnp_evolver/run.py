@@ -60,11 +60,13 @@ def score_dict(score):
 def settings_from_config(config, test=False):
     """Return the EvaluationSettings of training (or of the held-out test)."""
     fitness = FitnessConfig(**config.get('fitness', {}))
+    world = dict(config.get('world', {}))
     if test:
         test_config = config.get('test', {})
-        return EvaluationSettings(fitness=fitness, learn=test_config.get('learn', True),
+        return EvaluationSettings(fitness=fitness, world=world,
+                                  learn=test_config.get('learn', True),
                                   epsilon=test_config.get('epsilon', 0.05))
-    return EvaluationSettings(fitness=fitness)
+    return EvaluationSettings(fitness=fitness, world=world)
 
 
 def initial_state(config):

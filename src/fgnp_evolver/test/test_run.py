@@ -316,3 +316,26 @@ def test_a_checkpoint_of_the_wrong_shape_is_refused_with_its_json_path(tmp_path,
         result = evolve_command('--resume', str(tmp_path), cwd=tmp_path)
         assert result.returncode == 2 and 'Traceback' not in result.stderr
         assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize('world, message', [
+    ({'field_lenght': 2.0}, "unknown setting 'field_lenght'"),
+    ({'field_length': 50.0}, 'field_length must be in'),
+    ({'field_length': True}, 'a number'),
+    ({'corner_triangles': 'yes'}, 'a bool'),
+    ({'substeps': 2.5}, 'whole number')])
+def test_a_bad_world_in_the_config_is_one_clear_error(world, message):
+    with pytest.raises(ConfigError, match=f'world: .*{message}'):
+        small_config(world=world)
+
+
+def test_the_configs_world_is_what_every_episode_is_played_and_scored_in(tmp_path):
+    from fgnp_evolver.run import settings_from_config
+    config = small_config(world={'field_length': 2.2, 'corner_triangles': True})
+    for test in (False, True):
+        assert settings_from_config(config, test).world == \
+            {'field_length': 2.2, 'corner_triangles': True}
+    assert settings_from_config(small_config()).world == {}
+    long_field = run(tmp_path / 'long', dict(config, generations=1))
+    default = run(tmp_path / 'default', small_config(generations=1))
+    assert long_field.history[0]['best_fitness'] != default.history[0]['best_fitness']

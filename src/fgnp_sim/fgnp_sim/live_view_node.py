@@ -18,7 +18,7 @@ from foxglove.messages import (Color, CubePrimitive, Pose, Quaternion, SceneEnti
                                SceneUpdate, SpherePrimitive, Timestamp, Vector3)
 from rclpy.node import Node
 
-from .parameters import Setting
+from .parameters import Setting, world_setting
 from .ros_main import spin_node
 from .ros_parameters import declare_settings
 from .sim_node import world_state_qos
@@ -29,13 +29,10 @@ SETTINGS = (
             read_only=True),
     Setting('port', 8765, '', 'TCP port of the WebSocket server.', low=1, high=65535,
             integer=True, read_only=True),
-    Setting('field_length', 1.5, 'm', 'Field length, for the walls drawn.', low=0.5,
-            high=10.0, read_only=True),
-    Setting('field_width', 1.3, 'm', 'Field width, for the walls drawn.', low=0.5, high=10.0,
-            read_only=True),
-    Setting('robot_size', 0.075, 'm', 'Robot side.', low=0.01, high=1.0, read_only=True),
-    Setting('ball_diameter', 0.0427, 'm', 'Ball diameter.', low=0.005, high=1.0,
-            read_only=True),
+    world_setting('field_length', 'Field length, for the walls drawn.', read_only=True),
+    world_setting('field_width', 'Field width, for the walls drawn.', read_only=True),
+    world_setting('robot_size', 'Robot side.', read_only=True),
+    world_setting('ball_diameter', 'Ball diameter.', read_only=True),
 )
 STATE_SCHEMA = {
     'type': 'object',

@@ -5,7 +5,7 @@ The ROS node declares its parameters from this table and `config/sim.yaml` holds
 names, so the descriptors, the validation and the documentation cannot drift apart.
 """
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 import math
 
 BALL_MODES = ('passive', 'kicked')
@@ -108,6 +108,11 @@ NODE_SETTINGS = (
 )
 
 SETTINGS = {s.name: s for s in WORLD_SETTINGS + NODE_SETTINGS}
+
+
+def world_setting(name, description, read_only=False):
+    """Return world setting `name` for another node: its default, unit and range, one source."""
+    return replace(SETTINGS[name], description=description, read_only=read_only)
 
 
 @dataclass(frozen=True)
