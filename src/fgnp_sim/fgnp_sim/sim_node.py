@@ -22,6 +22,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rosgraph_msgs.msg import Clock
 from visualization_msgs.msg import MarkerArray
 
+from .heap import release_free_memory
 from .parameters import NODE_SETTINGS, WORLD_SETTINGS, WorldConfig
 from .ros_main import spin_node
 from .ros_parameters import applying_callback, declare_settings, validating_callback
@@ -269,6 +270,7 @@ class SimNode(Node):
         self.last_command_ns = None
         self._publish(state)
         self._publish_markers(state)  # latched: a viewer that joins later gets this field
+        release_free_memory()  # the old space's pages: see fgnp_sim.heap
         response.success = True
         response.message = f'episode {request.episode} started'
         response.state = fill_world_state(WorldState(), state, self.clock_ns)

@@ -372,3 +372,41 @@ def test_a_burst_of_resets_is_answered_in_full(lockstep):
                for k in range(500)]
     lockstep.wait_for(lambda: all(f.done() for f in futures), 'every answer')
     assert all(f.result().success for f in futures)
+
+
+NODE_LEAK_PROBE = """
+import rclpy
+from fgnp_msgs.srv import ResetEpisode
+from fgnp_sim.sim_node import SimNode
+from rclpy.parameter import Parameter
+
+def rss_mb():
+    with open('/proc/self/status') as status:
+        return next(int(line.split()[1]) for line in status if line.startswith('VmRSS')) / 1024
+
+rclpy.init()
+sim = SimNode(namespace='/leak_probe', parameter_overrides=[
+    Parameter('mode', value='lockstep'), Parameter('publish_clock', value=False)])
+marks = {}
+for k in range(1, 2001):
+    sim._on_reset(ResetEpisode.Request(episode=k, seed=k, max_steps=5),
+                  ResetEpisode.Response())
+    if k in (500, 2000):
+        marks[k] = rss_mb()  # no collection here: the node must free what it drops
+print(marks[500], marks[2000])
+sim.destroy_node()
+rclpy.shutdown()
+"""
+
+
+def test_resets_of_the_node_do_not_grow_its_memory():
+    # The slow growth of the soak (issue 13): each finished episode's pymunk space waited
+    # for the cycle collector's rare oldest generation, with its native memory. 1,500 resets
+    # grew this probe by 5 MB before the node collected and trimmed after each reset, and
+    # by less than 0.5 MB after. In a process of its own, so that no other test counts.
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, '-c', NODE_LEAK_PROBE], capture_output=True,
+                         text=True, timeout=300, check=True).stdout.split()
+    warm, later = float(out[0]), float(out[1])
+    assert later - warm < 2.0, (warm, later)
