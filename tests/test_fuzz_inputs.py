@@ -1,6 +1,8 @@
 """
-Fuzzed input classes of issue 13: numbers at and past float range, files that are not regular,
-YAML aliases, checkpoint shapes, byte-length limits, corner geometry.
+Fuzzed input classes of issue 13.
+
+Numbers at and past float range, files that are not regular, YAML aliases, checkpoint
+shapes, byte-length limits, corner geometry.
 
 Each case gets a clear error or is used soundly: no traceback, no hang, no value that later
 breaks a node. Same profiles as test_fuzz.py (`make fuzz`: 10,000 cases per target).
@@ -135,14 +137,25 @@ def test_files_that_are_not_regular_or_not_text_get_a_clear_error(tmp_path_facto
 
 
 def _alias_document(draw):
-    depth = draw(st.integers(1, 8))
-    width = draw(st.integers(1, 9))
-    lines = ['a0: &a0 [lol]']
+    # Billion-laughs shapes: nested lists of aliases, or mappings merged by `<<`, under
+    # random anchor names, at some key of the config.
+    depth = draw(st.integers(1, 12))
+    width = draw(st.integers(1, 20))
+    names = draw(st.lists(st.from_regex(r'[a-z][a-z0-9_]{0,7}', fullmatch=True),
+                          min_size=depth + 1, max_size=depth + 1, unique=True))
+    merge = draw(st.booleans())
+    lines = [f'{names[0]}: &{names[0]} ' + ('{x: lol}' if merge else '[lol]')]
     for level in range(1, depth + 1):
-        items = ', '.join([f'*a{level - 1}'] * width)
-        lines.append(f'a{level}: &a{level} [{items}]')
+        previous = names[level - 1]
+        if merge:
+            lines.append(f'{names[level]}: &{names[level]} {{<<: *{previous}, '
+                         f'k{level}: [{", ".join([f"*{previous}"] * width)}]}}')
+        else:
+            lines.append(f'{names[level]}: &{names[level]} '
+                         f'[{", ".join([f"*{previous}"] * width)}]')
     key = draw(st.sampled_from(['genome', 'fitness', 'seed', 'unknown', 'test']))
-    lines.append(f'{key}: *a{depth}')
+    lines.append(f'{key}: *{names[depth]}')
+    draw(st.randoms()).shuffle(lines)  # an alias before its anchor is refused too
     return '\n'.join(lines) + '\n'
 
 
@@ -151,7 +164,7 @@ def test_yaml_aliases_are_refused_before_they_expand(tmp_path_factory, data):
     text = _alias_document(data.draw)
     path = tmp_path_factory.mktemp('aliases') / 'config.yaml'
     path.write_text(text)
-    with pytest.raises(ConfigError, match='aliases') as caught:
+    with pytest.raises(ConfigError, match='aliases|not valid YAML') as caught:
         read_yaml_mapping(str(path))
     assert len(str(caught.value)) < 600
 
@@ -186,8 +199,8 @@ def damaged_checkpoints(draw, document):
 
 
 @given(st.data())
-def test_damaged_checkpoints_are_refused_with_their_path_or_resume(checkpoint,
-                                                                    tmp_path_factory, data):
+def test_damaged_checkpoints_are_refused_with_their_path_or_resume(
+        checkpoint, tmp_path_factory, data):
     document = data.draw(damaged_checkpoints(checkpoint))
     directory = tmp_path_factory.mktemp('resume')
     (directory / 'checkpoint.json').write_text(json.dumps(document, allow_nan=True))
@@ -203,7 +216,7 @@ def test_damaged_checkpoints_are_refused_with_their_path_or_resume(checkpoint,
         evolve(config, evaluator, state)
 
 
-@given(st.integers(0, 3), st.integers(-40, 40), st.sampled_from(['é', '€', '𝄞']))
+@given(st.integers(0, 3), st.integers(-3000, 3000), st.sampled_from(['é', '€', '𝄞', 'ü', 'x']))
 def test_the_genome_size_limit_counts_bytes(monkeypatch_limit, unit, offset, character):
     limit = monkeypatch_limit
     base = len(genomes.dumps(dict(EXAMPLE, provenance={'note': ''})).encode())

@@ -33,7 +33,8 @@ import jsonschema
 
 from . import nodes as node_types
 from .fql import FuzzyQModel, ModelError
-from .jsonio import check_plain, JsonError, parse_json, read_json, write_json_atomic
+from .jsonio import (check_plain, JsonError, parse_json, read_json, schema_message,
+                     write_json_atomic)
 
 FORMAT = 'fgnp-genome'
 VERSION = 1
@@ -100,8 +101,7 @@ def _first_schema_error(validator, document, prefix='$'):
     if error is None:
         return None
     path = prefix + error.json_path[1:]
-    return GenomeError(path, error.message if len(error.message) < 300
-                       else error.message[:300] + '...')
+    return GenomeError(path, schema_message(error))
 
 
 # -- loading and saving ----------------------------------------------------------------------

@@ -139,3 +139,9 @@ def write_text_atomic(path, text):
 def write_json_atomic(path, value):
     """Write a value as indented JSON, atomically; refuses NaN and infinity."""
     write_text_atomic(path, json.dumps(value, indent=2, allow_nan=False) + '\n')
+
+
+def schema_message(error, limit=300):
+    """Return a JSON Schema error's message, cut to `limit` characters (it quotes the value)."""
+    message = error.message
+    return message if len(message) <= limit else message[:limit] + '...'

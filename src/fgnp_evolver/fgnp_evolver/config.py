@@ -11,7 +11,7 @@ import json
 import os
 import re
 
-from fgnp_controller.jsonio import read_limited
+from fgnp_controller.jsonio import read_limited, schema_message
 import jsonschema
 import yaml
 
@@ -171,7 +171,7 @@ def validate(config, source='config'):
         jsonschema.Draft202012Validator(SCHEMA).iter_errors(config))
     if error is not None:
         where = '.'.join(str(p) for p in error.absolute_path) or '(top level)'
-        raise ConfigError(f'{source}: {where}: {error.message}')
+        raise ConfigError(f'{source}: {where}: {schema_message(error)}')
     low, high = config.get('genome', {}).get('time_range', [1, 1])
     if low > high:
         raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')
@@ -208,9 +208,9 @@ def world_problem(world):
         if wanted in (float, int):
             # YAML gives 2 for 2.0: a whole number is a fine float, a bool never a number.
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                return f'{name}: a number, got {value!r}'
+                return f'{name}: a number, got {value!r:.60}'
         elif not isinstance(value, wanted):
-            return f'{name}: a {wanted.__name__}, got {value!r}'
+            return f'{name}: a {wanted.__name__}, got {value!r:.60}'
     try:
         WorldConfig.from_mapping(world)
     except (TypeError, ValueError, OverflowError) as error:

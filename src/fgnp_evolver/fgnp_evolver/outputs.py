@@ -26,7 +26,8 @@ import os
 import sys
 
 from fgnp_controller import genome as genomes
-from fgnp_controller.jsonio import JsonError, read_json, write_json_atomic, write_text_atomic
+from fgnp_controller.jsonio import (JsonError, read_json, schema_message, write_json_atomic,
+                                    write_text_atomic)
 import yaml
 
 from .config import config_hash, ConfigError, validate
@@ -100,7 +101,7 @@ def _state_problem(fields, config):
     if error is not None:
         where = ''.join(f'[{p}]' if isinstance(p, int) else f'.{p}'
                         for p in error.absolute_path)
-        return f'$.state{where}: {error.message[:200]}'
+        return f'$.state{where}: {schema_message(error)}'
     if len(fields['history']) != fields['generation']:
         return (f"$.state.history: {len(fields['history'])} rows for generation "
                 f"{fields['generation']}")
@@ -140,7 +141,7 @@ def load_checkpoint(directory):
             document.get('version') != CHECKPOINT_VERSION:
         raise RunDirectoryError(f'{path} is not an FGNP checkpoint (version 1)')
     try:
-        config = validate(document.get('config'), path) \
+        config = validate(document.get('config'), '$.config') \
             if isinstance(document.get('config'), dict) else None
     except ConfigError as error:
         raise RunDirectoryError(f'{path} is damaged: {error}') from None
