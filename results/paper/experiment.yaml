@@ -1,0 +1,29 @@
+name: paper
+seeds:
+- 0
+- 1
+- 2
+- 3
+- 4
+evolve: {}
+held_out:
+  seed: 20261212
+  episodes: 100
+  steps: 1000
+  learn: true
+  epsilon: 0.05
+arms:
+  gnp_fuzzy_rl:
+    kind: evolve
+    genome: genome.yaml
+  gnp_no_fuzzy_rl:
+    kind: evolve
+    genome: genome_no_fuzzy_rl.yaml
+  gnp_orbit:
+    kind: evolve
+    genome: genome.yaml
+    config: evolve_orbit.yaml
+  fuzzy_rl_only:
+    kind: fuzzy_rl_only
+  hand_written:
+    kind: rules
