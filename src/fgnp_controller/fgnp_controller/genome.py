@@ -196,6 +196,11 @@ def _validate_node(node, path, ids, start_id, sets):
             raise error
 
 
+def without_provenance(document):
+    """Return the genome without its `provenance` (what the interpreter and operators use)."""
+    return {key: value for key, value in document.items() if key != 'provenance'}
+
+
 def loads(text):
     """Parse and validate genome JSON text; raise GenomeError."""
     try:

@@ -12,7 +12,7 @@ import datetime
 import os
 import sys
 
-from fgnp_controller.genome import GenomeError
+from fgnp_controller.genome import GenomeError, without_provenance
 
 from .config import ConfigError, load_config, merge, validate
 from .evaluation import BackendError
@@ -95,7 +95,7 @@ def record_best(config, best, directory):
 
     from .evaluation import episodes_for, play_episodes, TEST_STREAM
     from .run import settings_from_config
-    genome = {k: v for k, v in best.items() if k != 'provenance'}
+    genome = without_provenance(best)
     count = config.get('test', {}).get('episodes', 10) or 1
     episodes = episodes_for(config['seed'], TEST_STREAM, 0, count, config['steps'])
     played = play_episodes(genome, episodes, settings_from_config(config, test=True),

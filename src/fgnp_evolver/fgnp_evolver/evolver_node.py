@@ -28,6 +28,7 @@ from fgnp_sim.parameters import WorldConfig
 from fgnp_sim.ros_main import fast_executor
 from fgnp_sim.sim_node import world_state_qos
 from fgnp_sim.world import World
+from fgnp_sim.world_state import state_row
 from rcl_interfaces.srv import GetParameters
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -98,15 +99,6 @@ class StatsReporter(Reporter):
         if digest != self.best_hash:
             self.best_hash = digest
             self.node.best_pub.publish(String(data=json.dumps(genome)))
-
-
-def state_row(msg):
-    """Return a WorldState message as a row in STATE_FIELDS order (see fgnp_sim.world)."""
-    return (msg.episode, msg.step, msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec,
-            msg.robot.x, msg.robot.y, msg.robot.theta, msg.robot_velocity.linear.x,
-            msg.robot_velocity.linear.y, msg.robot_velocity.angular.z, msg.ball.x, msg.ball.y,
-            msg.ball_velocity.x, msg.ball_velocity.y, msg.command.linear.x,
-            msg.command.angular.z, float(msg.wall_contact), float(msg.done))
 
 
 class WorkerPair:

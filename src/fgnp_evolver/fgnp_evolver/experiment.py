@@ -179,7 +179,7 @@ class Experiment:
         state = evolve(config, self.evaluator, state,
                        [RunDirectoryReporter(work), RunProgress(self.progress, index, total)])
         best = read_json(os.path.join(work, 'best.json'))
-        genome = {k: v for k, v in best.items() if k != 'provenance'}
+        genome = genomes.without_provenance(best)
         episodes, settings = held_out_settings(self.config, FitnessConfig(**config['fitness']))
         score = self.evaluator.evaluate([genome], episodes, settings)[0]
         history = [row['best_ever_fitness'] for row in state.history]
@@ -255,20 +255,17 @@ class Experiment:
         from fgnp_sim.bag import BagWriter, write_episode
 
         from .evaluation import play_episodes
-        from .plots import genome_figure, trajectory_figure
+        from .plots import genome_figure, node_entries, trajectory_figure
         import matplotlib.pyplot as plt
         best = read_json(os.path.join(self.results, arm, f'seed_{seed}', 'best.json'))
         write_json_atomic(os.path.join(self.results, 'best.json'), best)
-        genome = {k: v for k, v in best.items() if k != 'provenance'}
+        genome = genomes.without_provenance(best)
         episodes, settings = held_out_settings(self.config)
         states, score, active = play_episodes(genome, episodes[:1], settings, trace=True)[0]
         fig = trajectory_figure(states, score, title=f'{arm}, seed {seed}: held-out episode 0')
         fig.savefig(os.path.join(self.results, 'best_trajectory.png'), dpi=110)
         plt.close(fig)
-        visits = {}
-        for k, (node_id, _) in enumerate(active):
-            if k == 0 or active[k - 1][0] != node_id:
-                visits[node_id] = visits.get(node_id, 0) + 1
+        visits = node_entries([node_id for node_id, _ in active])
         fig = genome_figure(genome, visits, title=f'{arm}, seed {seed}: nodes that ran in '
                             'held-out episode 0')
         fig.savefig(os.path.join(self.results, 'best_graph.png'), dpi=110)

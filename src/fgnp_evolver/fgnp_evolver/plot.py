@@ -68,15 +68,13 @@ def history(args):
 
 def graph(args):
     """Draw a genome, and write its DOT."""
-    from .plots import genome_dot, genome_figure
+    from .plots import genome_dot, genome_figure, node_entries
     document = genomes.load(args.genome)
     visits = None
     if args.bag:
         visits = Counter()
         for record in read_episodes(args.bag).values():
-            runs = [node_id for _, node_id, _ in record['active']]
-            # Count entries into a node, not steps spent in it.
-            visits.update(node for k, node in enumerate(runs) if k == 0 or runs[k - 1] != node)
+            visits.update(node_entries([node_id for _, node_id, _ in record['active']]))
     if args.dot:
         write_text_atomic(args.dot, genome_dot(document, visits))
         print(f'wrote {args.dot}')

@@ -146,6 +146,15 @@ def write_animation(rows, path, half_length=0.75, half_width=0.65, every=4, fps=
     return len(frames)
 
 
+def node_entries(node_ids):
+    """Return {node id: times entered} of the node ids active step by step (not steps)."""
+    entries = {}
+    for k, node_id in enumerate(node_ids):
+        if k == 0 or node_ids[k - 1] != node_id:
+            entries[node_id] = entries.get(node_id, 0) + 1
+    return entries
+
+
 HISTORY_LIMIT = 64 * 1024 * 1024  # bytes: far above any run's history.csv
 
 

@@ -28,6 +28,7 @@ from .ros_main import spin_node
 from .ros_parameters import applying_callback, declare_settings, validating_callback
 from .ros_views import field_markers, fill_odometry, move_markers, odometry
 from .world import Pose, ResetError, World
+from .world_state import fill_world_state
 
 FRAME_ID = 'field'
 RESET_QUEUE = 4096  # sim/reset requests waiting to be served
@@ -59,28 +60,6 @@ def clock_qos():
     """Return the QoS of /clock: best effort, keep last 1 (rclpy's time source subscribes so)."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                       reliability=ReliabilityPolicy.BEST_EFFORT)
-
-
-def fill_world_state(msg, state, stamp_ns):
-    """Write a core `State` into a WorldState message (SI units, field frame)."""
-    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
-    msg.episode = state.episode
-    msg.step = state.step
-    msg.robot.x = state.robot_x
-    msg.robot.y = state.robot_y
-    msg.robot.theta = state.robot_theta
-    msg.robot_velocity.linear.x = state.robot_vx
-    msg.robot_velocity.linear.y = state.robot_vy
-    msg.robot_velocity.angular.z = state.robot_omega
-    msg.ball.x = state.ball_x
-    msg.ball.y = state.ball_y
-    msg.ball_velocity.x = state.ball_vx
-    msg.ball_velocity.y = state.ball_vy
-    msg.command.linear.x = state.command_linear
-    msg.command.angular.z = state.command_angular
-    msg.wall_contact = state.wall_contact
-    msg.done = state.done
-    return msg
 
 
 def _fill_pose(msg, stamp, x, y, theta):
