@@ -43,7 +43,8 @@ DEFAULT_MODEL = 'pursuit_default'
 
 # The paper's settings (Algorithm 1 and Fig. 3), converted to SI here.
 PAPER_SPEED_LEVELS = (0.5, 1.0, 1.5, 2.0)  # m/s, S1..S4
-PAPER_SPEED_THRESHOLDS = tuple(cm_to_m(d) for d in (10, 20, 50))  # m, Db1..Db3
+PAPER_BALL_DISTANCES_CM = (10, 20, 50)  # Db1..Db3 as the paper gives them, cm
+PAPER_SPEED_THRESHOLDS = tuple(cm_to_m(d) for d in PAPER_BALL_DISTANCES_CM)  # m, Db1..Db3
 # Five triangular sets over angle_to_ball forming a strong partition (degrees sum to 1).
 BALL_ANGLE_SETS = (
     ('far_right', (-180, -180, -45)), ('right', (-90, -45, 0)), ('ahead', (-45, 0, 45)),

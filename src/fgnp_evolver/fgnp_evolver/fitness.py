@@ -33,6 +33,7 @@ from dataclasses import asdict, dataclass
 import math
 from typing import NamedTuple
 
+from fgnp_controller.genome import PAPER_BALL_DISTANCES_CM, PAPER_SPEED_LEVELS
 from fgnp_sim.observation import observe_arrays
 from fgnp_sim.units import CM, cm_to_m
 from fgnp_sim.world import STATE_INDEX
@@ -49,8 +50,8 @@ SPEED_TOLERANCE = 1e-6  # m/s: a commanded speed within this of a level is that 
 class FitnessConfig:
     """The thresholds of Algorithm 1 in the paper's units (speeds m/s, distances cm)."""
 
-    speed_levels: tuple = (0.5, 1.0, 1.5, 2.0)  # S1..S4, m/s
-    ball_distances_cm: tuple = (10.0, 20.0, 50.0)  # Db1..Db3, cm
+    speed_levels: tuple = PAPER_SPEED_LEVELS  # S1..S4, m/s
+    ball_distances_cm: tuple = tuple(float(d) for d in PAPER_BALL_DISTANCES_CM)  # Db1..Db3
     wall_distances_cm: tuple = (20.0, 15.0)  # Dw1, Dw2, cm
     adjustments: tuple = (20.0, 6.0, 50.0, 15.0, 500.0, 10.0)  # Fa1..Fa6
     pursuit_every_step: bool = False

@@ -44,9 +44,9 @@ def _save(fig, path):
 
 def trajectory(args):
     """Draw one episode of a bag."""
-    from .plots import trajectory_figure
+    from .plots import HALF_LENGTH, HALF_WIDTH, trajectory_figure
     number, record = _episode(args.bag, args.episode)
-    score = score_episode(record['states'], FitnessConfig(), 0.75, 0.65)
+    score = score_episode(record['states'], FitnessConfig(), HALF_LENGTH, HALF_WIDTH)
     name = os.path.basename(os.path.normpath(args.bag))
     _save(trajectory_figure(record['states'], score, title=f'{name}, episode {number}'),
           args.output)

@@ -15,6 +15,7 @@ import os
 from fgnp_controller.jsonio import read_limited
 from fgnp_controller.nodes import JudgementNode, node_class, START
 from fgnp_sim.observation import WALL_NAMES
+from fgnp_sim.parameters import WorldConfig
 from fgnp_sim.world import STATE_INDEX
 import matplotlib
 matplotlib.use('Agg')
@@ -23,6 +24,9 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import networkx as nx  # noqa: E402
 import numpy as np  # noqa: E402
+
+# The simulator's default field (m): figures of episodes played on it.
+HALF_LENGTH, HALF_WIDTH = 0.5 * WorldConfig.field_length, 0.5 * WorldConfig.field_width
 
 _RX, _RY, _RT = STATE_INDEX['robot_x'], STATE_INDEX['robot_y'], STATE_INDEX['robot_theta']
 _BX, _BY = STATE_INDEX['ball_x'], STATE_INDEX['ball_y']
@@ -81,7 +85,7 @@ def caption(score):
             f'{100 * score.near_share:.0f} % of steps within 10 cm')
 
 
-def trajectory_figure(rows, score, half_length=0.75, half_width=0.65, title=None):
+def trajectory_figure(rows, score, half_length=HALF_LENGTH, half_width=HALF_WIDTH, title=None):
     """Return the Fig. 4-style picture of one episode, with the fitness in the caption."""
     fig, ax = plt.subplots(figsize=(8, 7.6))
     draw_episode(ax, rows, half_length, half_width)
@@ -92,7 +96,7 @@ def trajectory_figure(rows, score, half_length=0.75, half_width=0.65, title=None
     return fig
 
 
-def contact_sheet(episodes, half_length=0.75, half_width=0.65, columns=5):
+def contact_sheet(episodes, half_length=HALF_LENGTH, half_width=HALF_WIDTH, columns=5):
     """Return one figure of several episodes: [(rows, score, title), ...]."""
     count = len(episodes)
     columns = min(columns, count)
@@ -112,8 +116,8 @@ def contact_sheet(episodes, half_length=0.75, half_width=0.65, columns=5):
     return fig
 
 
-def write_animation(rows, path, half_length=0.75, half_width=0.65, every=4, fps=15,
-                    trail=120, robot_size=0.075):
+def write_animation(rows, path, half_length=HALF_LENGTH, half_width=HALF_WIDTH, every=4,
+                    fps=15, trail=120, robot_size=WorldConfig.robot_size):
     """Write an animated GIF of an episode, one frame every `every` steps."""
     rows = np.asarray(rows, dtype=float)
     fig, ax = plt.subplots(figsize=(5, 4.6))
