@@ -19,7 +19,8 @@ from fgnp_evolver.config import ConfigError, load_config, merge, validate
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
 from fgnp_sim.parameters import NODE_SETTINGS, WORLD_SETTINGS
-from fgnp_sim.sim_node import SimNode, world_state_qos
+from fgnp_sim.ros_qos import world_state_qos
+from fgnp_sim.sim_node import SimNode
 from fgnp_sim.world import Pose, ResetError, World
 import fuzz_profiles  # noqa: F401 (loads the hypothesis profile)
 from geometry_msgs.msg import Pose2D, Twist

@@ -12,6 +12,7 @@
   <exec_depend>fgnp_msgs</exec_depend>
   <exec_depend>fgnp_sim</exec_depend>
   <exec_depend>fgnp_controller</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

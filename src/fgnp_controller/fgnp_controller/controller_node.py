@@ -26,7 +26,7 @@ from fgnp_sim.parameters import Setting, world_setting
 from fgnp_sim.recorder import Recorder
 from fgnp_sim.ros_main import spin_node
 from fgnp_sim.ros_parameters import applying_callback, declare_settings, validating_callback
-from fgnp_sim.sim_node import command_qos, world_state_qos
+from fgnp_sim.ros_qos import command_qos, world_state_qos
 from geometry_msgs.msg import Twist
 import numpy as np
 from rclpy.clock import Clock, ClockType

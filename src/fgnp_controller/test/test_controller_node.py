@@ -9,7 +9,8 @@ from fgnp_controller import genome as genomes
 from fgnp_controller.controller_node import ControllerNode
 from fgnp_msgs.msg import ActiveNode, WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
-from fgnp_sim.sim_node import SimNode, world_state_qos
+from fgnp_sim.ros_qos import world_state_qos
+from fgnp_sim.sim_node import SimNode
 from geometry_msgs.msg import Twist
 import pytest
 import rclpy

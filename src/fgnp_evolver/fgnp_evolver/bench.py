@@ -69,7 +69,7 @@ import rclpy
 from fgnp_msgs.msg import WorldState
 from geometry_msgs.msg import Twist
 from fgnp_sim.ros_main import fast_executor
-from fgnp_sim.sim_node import command_qos, world_state_qos
+from fgnp_sim.ros_qos import command_qos, world_state_qos
 rclpy.init()
 node = rclpy.create_node('bench_echo', namespace=sys.argv[1])
 pub = node.create_publisher(Twist, 'cmd_vel', command_qos())
@@ -92,7 +92,7 @@ def dds_limit(round_trips, namespace='/fgnp_bench_echo'):
     from fgnp_msgs.msg import WorldState
     from geometry_msgs.msg import Twist
     from fgnp_sim.ros_main import fast_executor
-    from fgnp_sim.sim_node import command_qos, world_state_qos
+    from fgnp_sim.ros_qos import command_qos, world_state_qos
     echo = subprocess.Popen([sys.executable, '-c', ECHO, namespace], start_new_session=True)
     context = rclpy.Context()
     rclpy.init(context=context)

@@ -26,7 +26,7 @@ from fgnp_msgs.msg import GenerationStats, WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
 from fgnp_sim.parameters import WorldConfig
 from fgnp_sim.ros_main import fast_executor
-from fgnp_sim.sim_node import world_state_qos
+from fgnp_sim.ros_qos import world_state_qos
 from fgnp_sim.world import World
 from fgnp_sim.world_state import state_row
 from rcl_interfaces.srv import GetParameters

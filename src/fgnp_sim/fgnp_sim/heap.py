@@ -6,7 +6,8 @@ episode, with its native (Chipmunk) memory, waits for Python's cycle collector; 
 generation runs rarely, since the Python objects hardly grow. Over a soak the simulator's
 resident memory grew by about 0.5 MB a minute although no space stayed reachable: 2,000
 resets in one node took it from 80.8 to 85.8 MB, and a collection and one malloc_trim
-brought it to 77.3 MB. After every reset the node collects and trims (glibc only).
+brought it to 77.3 MB. Every 25 resets the node collects and trims (glibc only); a
+collection costs a few milliseconds.
 """
 
 import ctypes

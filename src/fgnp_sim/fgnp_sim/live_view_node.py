@@ -21,7 +21,7 @@ from rclpy.node import Node
 from .parameters import Setting, world_setting
 from .ros_main import spin_node
 from .ros_parameters import declare_settings
-from .sim_node import world_state_qos
+from .ros_qos import world_state_qos
 
 # All start-up settings (the server and the scene are made once): read-only at run time.
 SETTINGS = (

@@ -18,7 +18,7 @@ from nav_msgs.msg import Odometry
 from rclpy.clock import Clock as RosClock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from visualization_msgs.msg import MarkerArray
 
@@ -26,6 +26,7 @@ from .heap import release_free_memory
 from .parameters import NODE_SETTINGS, WORLD_SETTINGS, WorldConfig
 from .ros_main import spin_node
 from .ros_parameters import applying_callback, declare_settings, validating_callback
+from .ros_qos import clock_qos, command_qos, latched_qos, world_state_qos
 from .ros_views import field_markers, fill_odometry, move_markers, odometry
 from .world import Pose, ResetError, World
 from .world_state import fill_world_state
@@ -33,33 +34,7 @@ from .world_state import fill_world_state
 FRAME_ID = 'field'
 RESET_QUEUE = 4096  # sim/reset requests waiting to be served
 PUBLISHER_CHECK_EVERY = 100  # lockstep commands between two looks for extra cmd_vel publishers
-# world_state keeps a whole paper-length episode, so a slower subscriber misses nothing.
-WORLD_STATE_DEPTH = 2048
-
-
-def world_state_qos(depth=WORLD_STATE_DEPTH):
-    """Return the QoS of world_state: reliable, keep last `depth`."""
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                      reliability=ReliabilityPolicy.RELIABLE)
-
-
-def command_qos():
-    """Return the QoS of cmd_vel: reliable, so that lockstep loses no step."""
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                      reliability=ReliabilityPolicy.RELIABLE)
-
-
-def latched_qos():
-    """Return a latched QoS (reliable, transient local, keep last 1), for the markers."""
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-def clock_qos():
-    """Return the QoS of /clock: best effort, keep last 1 (rclpy's time source subscribes so)."""
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                      reliability=ReliabilityPolicy.BEST_EFFORT)
+RELEASE_EVERY = 25  # resets between two collections (a collection costs milliseconds)
 
 
 def _fill_pose(msg, stamp, x, y, theta):
@@ -83,6 +58,7 @@ class SimNode(Node):
             applying_callback(WORLD_SETTINGS + NODE_SETTINGS, self._apply_change))
         self.world = World(WorldConfig.from_mapping(self.settings))
         self.world_config_dirty = False
+        self.resets = 0
         self.period_ns = round(self.world.config.control_period * 1e9)
         # Simulation time runs on across episodes, so /clock never goes backwards.
         self.clock_ns = 0
@@ -249,7 +225,9 @@ class SimNode(Node):
         self.last_command_ns = None
         self._publish(state)
         self._publish_markers(state)  # latched: a viewer that joins later gets this field
-        release_free_memory()  # the old space's pages: see fgnp_sim.heap
+        self.resets += 1
+        if self.resets % RELEASE_EVERY == 0:
+            release_free_memory()  # the finished episodes' spaces: see fgnp_sim.heap
         response.success = True
         response.message = f'episode {request.episode} started'
         response.state = fill_world_state(WorldState(), state, self.clock_ns)

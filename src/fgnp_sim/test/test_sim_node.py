@@ -5,7 +5,8 @@ import time
 
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
-from fgnp_sim.sim_node import clock_qos, SimNode, world_state_qos
+from fgnp_sim.ros_qos import clock_qos, world_state_qos
+from fgnp_sim.sim_node import SimNode
 from geometry_msgs.msg import Pose2D, Twist
 import pytest
 import rclpy
@@ -402,8 +403,8 @@ rclpy.shutdown()
 def test_resets_of_the_node_do_not_grow_its_memory():
     # The slow growth of the soak (issue 13): each finished episode's pymunk space waited
     # for the cycle collector's rare oldest generation, with its native memory. 1,500 resets
-    # grew this probe by 5 MB before the node collected and trimmed after each reset, and
-    # by less than 0.5 MB after. In a process of its own, so that no other test counts.
+    # grew this probe by 7 MB before the node collected and trimmed every 25 resets, and by
+    # less than 0.5 MB after. In a process of its own, so that no other test counts.
     import subprocess
     import sys
     out = subprocess.run([sys.executable, '-c', NODE_LEAK_PROBE], capture_output=True,
