@@ -186,7 +186,6 @@ def checkpoint(tmp_path_factory):
 @st.composite
 def damaged_checkpoints(draw, document):
     document = copy.deepcopy(document)
-    places = list(paths(document))[1:]
     for _ in range(draw(st.integers(1, 3))):
         places = list(paths(document))[1:]
         path = draw(st.sampled_from(places))

@@ -283,14 +283,12 @@ class RosEvaluator(Evaluator):
     def _check_world(self, namespace, timeout):
         """Refuse a pair whose simulator or controller runs another field than the run."""
         wanted = self.world_config.as_dict()
-        running = self._parameters(f'{namespace}/sim', list(wanted), timeout)
-        running.update({f'controller {name}': value for name, value in self._parameters(
-            f'{namespace}/controller', FIELD_SIZE, timeout).items()})
-        differences = [f'{name} {running[name]!r} (the run: {wanted[name]!r})'
-                       for name in wanted if running[name] != wanted[name]]
-        differences += [f'{name} {running[name]!r} (the run: {wanted[name[11:]]!r})'
-                        for name in running if name.startswith('controller ') and
-                        running[name] != wanted[name[11:]]]
+        sim = self._parameters(f'{namespace}/sim', list(wanted), timeout)
+        controller = self._parameters(f'{namespace}/controller', FIELD_SIZE, timeout)
+        differences = [f'{name} {sim[name]!r} (the run: {wanted[name]!r})'
+                       for name in wanted if sim[name] != wanted[name]]
+        differences += [f'controller {name} {controller[name]!r} (the run: {wanted[name]!r})'
+                        for name in FIELD_SIZE if controller[name] != wanted[name]]
         if differences:
             raise BackendError(f'worker pair {namespace} runs another world: '
                                f"{', '.join(differences)}; start its simulator and "
