@@ -4,7 +4,8 @@ import math
 
 from fgnp_controller import genome as genomes
 from fgnp_controller.interpreter import Program
-from fgnp_controller.shadowing import approach_speed, Orbit, Shadowing, STOP_STEPS
+from fgnp_controller.shadowing import (approach_speed, BAND_WINDOW, Orbit, PARK_CLEARANCE,
+                                       Shadowing, STOP_STEPS)
 from fgnp_sim.observation import EAST, Observation
 import numpy as np
 import pytest
@@ -64,6 +65,41 @@ def test_the_orbit_stops_and_reverses_where_its_circle_meets_a_wall():
         assert orbit.step(observation(math.pi / 2, 0.085, walls=walls), 0.5) == (0.0, 0.0)
     speed, turn = orbit.step(observation(math.pi / 2, 0.085, walls=walls), 0.5)
     assert turn < 0.0  # turns clockwise, the ball behind it, to put it on the right
+
+
+def test_inside_the_radius_the_orbit_holds_the_least_distance_reached():
+    orbit = Orbit(radius=0.085)
+    orbit.step(observation(math.pi / 2, 0.080), 0.5)
+    speed, turn = orbit.step(observation(math.pi / 2, 0.082), 0.5)
+    # Drifted out 2 mm: it turns in more than the circle's own rate to get back.
+    assert turn > speed / 0.082
+
+
+def test_from_afar_a_ball_well_off_the_nose_turns_the_robot_on_the_spot():
+    assert Orbit().step(observation(math.radians(80), 1.0), 2.0)[0] == 0.0
+    assert Orbit().step(observation(math.radians(50), 1.0), 2.0)[0] == 2.0
+
+
+def test_a_ball_the_orbit_cannot_circle_off_the_wall_is_waited_beside():
+    # Ball abeam on the left, 5.5 cm from the north wall; the robot 14 cm from it, in the
+    # band Algorithm 1 punishes. After half a second there it goes to wait 17 cm from the
+    # wall: straight south of where it is, so it first turns on the spot to face south.
+    orbit = Orbit(radius=0.085)
+    walls = (0.14, 0.5, 0.5, 0.5)
+    near_wall = observation(math.pi / 2, 0.085, walls=walls, angle_from_wall=math.pi / 2)
+    for _ in range(BAND_WINDOW // 2 + 1):
+        command = orbit.step(near_wall, 0.5)
+    assert orbit.parking
+    assert command[0] == 0.0 and command[1] < 0.0
+    # Arrived (17 cm from the wall, facing the ball): it stands.
+    there = observation(math.pi / 2, 0.085 + PARK_CLEARANCE - 0.14,
+                        walls=(PARK_CLEARANCE, 0.5, 0.47, 0.5), angle_from_wall=math.pi / 2)
+    speed, turn = orbit.step(there, 0.5)
+    assert speed == 0.0 and turn == pytest.approx(0.5 * orbit.gain * math.pi / 2)
+    # The ball moved away from the wall: it circles again.
+    moved = observation(math.pi / 2, 0.2, walls=(PARK_CLEARANCE, 0.5, 0.47, 0.5))
+    orbit.step(moved, 0.5)
+    assert not orbit.parking
 
 
 @pytest.mark.parametrize('angle_from_wall, sign', [(0.3, 1), (-0.3, -1)])

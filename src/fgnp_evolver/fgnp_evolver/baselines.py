@@ -4,22 +4,15 @@ Baseline controllers for the experiment, played by the same episode runner and f
 * `fuzzy_rl_only_genome()`: the pre-trained Fuzzy-RL pursuit system alone, with the speed rule
   and no wall avoidance, written as a genome (start -> speed -> fuzzy_rl -> speed ...).
 * `RuleController`: hand-written rules that shadow the ball without touching it, the best
-  rules found for Algorithm 1 in this simulator (issue 11). From the observations a GNP node
-  sees:
+  rules found for Algorithm 1 in this simulator (issue 11): `fgnp_controller.shadowing`,
+  from the observations a GNP node sees. Approach at S4 / S3, brake to S1 within 0.40 m;
+  orbit the ball at 8.5 cm with the ball held abeam, never letting the distance creep out;
+  where the circle would come within 17 cm of a wall, stop, turn on the spot and go round
+  the other way; beside a ball no circle keeps off the walls, wait 17 cm from them.
 
-  1. approach at S4 / S3 and brake to S1 within 0.40 m of the ball
-     (`fgnp_controller.shadowing.approach_speed`);
-  2. orbit the ball at `orbit_radius` (8.5 cm): the bearing of the ball is held at +-90 deg by
-     a feed-forward turn rate v sin(bearing) / distance plus `gain` (12 1/s) times the error,
-     the wanted bearing being 90 - atan(20 (distance - radius)) deg, so the distance never
-     grows on the way in;
-  3. where the orbit point 0.6 rad ahead would come within `clearance` (0.21 m) of a wall:
-     stop, turn on the spot (the distance stays) and orbit the other way;
-  4. a ball behind the robot (more than about 115 deg off) turns it on the spot; a wall
-     within 0.20 m ahead turns it away at S1.
-
-  On the experiment's 50 first held-out episodes: 4,425 mean, zero wall contacts, 0.13 m
-  from the ball on average (the old pursuit-and-avoid rules: -33,807).
+  On the experiment's 100 held-out episodes: 5,377 mean, zero wall contacts, 0.124 m from
+  the ball on average, 79 % of steps within 10 cm (the first shadowing rules: 3,803; the old
+  pursuit-and-avoid rules: -33,807 on the first 50).
 """
 
 from fgnp_controller import genome as genomes
