@@ -58,7 +58,8 @@ def test_cluster_is_bit_identical_to_local(local_scores):
 
 @pytest.fixture(scope='module')
 def ros_evaluator():
-    from fgnp_evolver.evolver_node import EvolverNode, RosEvaluator
+    from fgnp_evolver.evolver_node import EvolverNode
+    from fgnp_evolver.evaluation.ros import RosEvaluator
     rclpy.init()
     node = EvolverNode(namespace='/t_backend')
     evaluator = RosEvaluator(node, workers=2, spawn=True, episode_timeout=30.0,
@@ -106,7 +107,8 @@ LONG_FIELD = {'field_length': 2.2, 'field_width': 1.1}
 
 def test_the_ros_backend_scores_on_the_field_its_pairs_run_as_local_does(ros_evaluator):
     from fgnp_evolver.evaluation import BackendError
-    from fgnp_evolver.evolver_node import EvolverNode, RosEvaluator
+    from fgnp_evolver.evolver_node import EvolverNode
+    from fgnp_evolver.evaluation.ros import RosEvaluator
     settings = EvaluationSettings(world=LONG_FIELD)
     with LocalEvaluator(1) as evaluator:
         local = evaluator.evaluate(sample_genomes(2), EPISODES, settings)

@@ -29,7 +29,8 @@ def local_scores():
 @pytest.mark.parametrize('victim', [0, 1], ids=['simulator', 'controller'])
 def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchanged(
         victim, local_scores):
-    from fgnp_evolver.evolver_node import EvolverNode, RosEvaluator
+    from fgnp_evolver.evolver_node import EvolverNode
+    from fgnp_evolver.evaluation.ros import RosEvaluator
     context = rclpy.Context()
     rclpy.init(context=context)
     node = EvolverNode(namespace='/t_fault', context=context)
@@ -37,7 +38,7 @@ def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchang
                              prefix='fgnp_tf')
     try:
         pair = evaluator.pairs[0]
-        doomed = evaluator.children[pair.namespace][victim]
+        doomed = evaluator.spawned_processes()[pair.namespace][victim]
         original = pair.receive
 
         def kill_at_step_50(msg):
@@ -48,7 +49,7 @@ def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchang
         scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
         assert doomed.poll() == -signal.SIGKILL
         assert evaluator.reruns >= 1
-        assert evaluator.children[pair.namespace][victim] is not doomed  # respawned
+        assert evaluator.spawned_processes()[pair.namespace][victim] is not doomed  # respawned
         for ros, local in zip(scores, local_scores):
             assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
     finally:
@@ -58,7 +59,7 @@ def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchang
 
 
 def evolve(*args, cwd):
-    return subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.evolve', '--no-ros',
+    return subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.commands.evolve', '--no-ros',
                              '--workers', '1', *args], cwd=cwd, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True)
 
@@ -100,7 +101,7 @@ def test_an_evolver_killed_at_random_moments_resumes_to_the_same_result(tmp_path
             kills += 1
             delay = rng.uniform(0.5, 3.0) if kills < KILLS else 600
             if (run / 'checkpoint.json').is_file():
-                from fgnp_evolver.outputs import load_checkpoint
+                from fgnp_evolver.run_directory import load_checkpoint
                 load_checkpoint(run)  # never corrupt
                 child = evolve('--resume', str(run), cwd=tmp_path)
             else:
@@ -134,7 +135,7 @@ def test_a_signal_stops_the_evolver_and_its_spawned_workers(tmp_path, sig):
     assert 'resume with --resume' in err and 'Traceback' not in err
     listed = subprocess.run(['ps', '-eo', 'args'], capture_output=True, text=True).stdout
     assert '__ns:=/fgnp_w0' not in listed  # the spawned pair is gone
-    from fgnp_evolver.outputs import load_checkpoint
+    from fgnp_evolver.run_directory import load_checkpoint
     _, state = load_checkpoint(tmp_path / 'run')
     assert state.generation >= 1
 
@@ -176,7 +177,7 @@ def alive(pid):
 
 
 def test_sigterm_stops_the_soak_and_its_worker_pairs(tmp_path):
-    soak = subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.soak', '--pairs', '1',
+    soak = subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.commands.soak', '--pairs', '1',
                              '--minutes', '5', '--steps', '50'], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     pair = []

@@ -162,8 +162,8 @@ ARGUMENTS = st.lists(st.sampled_from(
 
 @given(ARGUMENTS)
 def test_malformed_command_lines_are_refused_cleanly(tmp_path_factory, argv):
-    from fgnp_evolver import evolve
-    from fgnp_evolver.outputs import RunDirectoryError
+    from fgnp_evolver.commands import evolve
+    from fgnp_evolver.run_directory import RunDirectoryError
     out = tmp_path_factory.mktemp('cli')
     try:
         args = evolve.parser().parse_args(argv + ['--out', str(out / 'run'), '--no-ros'])

@@ -18,9 +18,9 @@ from fgnp_controller import jsonio
 from fgnp_controller.interpreter import Program
 from fgnp_evolver.config import ConfigError, load_config, merge, read_yaml_mapping, validate
 from fgnp_evolver.evaluation.local import LocalEvaluator
-from fgnp_evolver.outputs import load_checkpoint, prepare, RunDirectoryError, \
+from fgnp_evolver.evolution import evolve
+from fgnp_evolver.run_directory import load_checkpoint, prepare, RunDirectoryError, \
     RunDirectoryReporter
-from fgnp_evolver.run import evolve
 from fgnp_sim.observation import observe
 from fgnp_sim.parameters import WorldConfig
 from fgnp_sim.world import Pose, ResetError, World

@@ -48,10 +48,23 @@ def test_every_picture_from_the_run_and_its_bag(evolved):
     assert dot.startswith('digraph genome') and 'visits' in dot
 
 
+def test_a_bag_is_drawn_on_the_field_it_was_recorded_on(evolved):
+    # A bag holds states, not the field: on a larger field the walls are drawn elsewhere.
+    for name, size in (('default.png', []), ('large.png', ['--field-length', '2.2',
+                                                           '--field-width', '1.8'])):
+        result = run('ros2', 'run', 'fgnp_evolver', 'plot', 'trajectory', 'best_bag', '-o',
+                     name, *size, cwd=evolved)
+        assert result.returncode == 0, result.stderr
+    default, large = picture(evolved / 'default.png'), picture(evolved / 'large.png')
+    assert default.shape != large.shape or np.abs(default - large).mean() > 1.0
+
+
 @pytest.mark.parametrize('command, words', [
     (['trajectory', 'no_such_bag', '-o', 'x.png'], 'no_such_bag'),
     (['trajectory', 'best_bag', '-o', 'x.png', '--episode', '99'], 'no episode 99'),
     (['graph', 'run/history.csv', '-o', 'x.png'], 'not valid JSON'),
+    (['trajectory', 'best_bag', '-o', 'x.png', '--field-length', '-1'], '--field-length'),
+    (['animation', 'best_bag', '-o', 'x.gif', '--field-width', 'nan'], '--field-width'),
 ])
 def test_bad_input_gets_one_line(evolved, command, words):
     result = run('ros2', 'run', 'fgnp_evolver', 'plot', *command, cwd=evolved)

@@ -23,11 +23,11 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'evolve = fgnp_evolver.evolve:main',
-            'plot = fgnp_evolver.plot:main',
-            'bench = fgnp_evolver.bench:main',
-            'experiment = fgnp_evolver.experiment:main',
-            'soak = fgnp_evolver.soak:main',
+            'evolve = fgnp_evolver.commands.evolve:main',
+            'plot = fgnp_evolver.commands.plot:main',
+            'bench = fgnp_evolver.commands.bench:main',
+            'experiment = fgnp_evolver.commands.experiment:main',
+            'soak = fgnp_evolver.commands.soak:main',
         ],
     },
 )

@@ -30,9 +30,10 @@ import numpy as np
 from tqdm import tqdm
 
 from .fql import default_partition, FuzzyQModel
+from .genome import PAPER_SPEED_LEVELS
 
 
-SPEED_LEVELS = (0.5, 1.0, 1.5, 2.0)  # m/s: S1..S4, the levels the GNP drives the node at
+SPEED_LEVELS = PAPER_SPEED_LEVELS  # m/s: S1..S4, the levels the GNP drives the node at
 # The open field of training and of the learning test: walls far from where pursuit happens.
 OPEN_FIELD = WorldConfig(field_length=3.0, field_width=3.0, start_wall_clearance=1.0)
 

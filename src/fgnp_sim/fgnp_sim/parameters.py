@@ -115,35 +115,43 @@ def world_setting(name, description, read_only=False):
     return replace(SETTINGS[name], description=description, read_only=read_only)
 
 
+def _default(name):
+    return SETTINGS[name].default
+
+
 @dataclass(frozen=True)
 class WorldConfig:
-    """Physical settings of the field; every length in m, mass in kg, time in s."""
+    """
+    Physical settings of the field; every length in m, mass in kg, time in s.
 
-    field_length: float = 1.50
-    field_width: float = 1.30
-    corner_triangles: bool = False
-    corner_size: float = 0.07
-    robot_size: float = 0.075
-    robot_mass: float = 0.5
-    wheel_base: float = 0.065
-    max_wheel_speed: float = 2.0
-    max_linear_speed: float = 2.0
-    max_angular_speed: float = 20.0
-    max_acceleration: float = 8.0
-    ball_diameter: float = 0.0427
-    ball_mass: float = 0.046
-    ball_rolling_resistance: float = 0.05
-    ball_elasticity: float = 0.8
-    wall_elasticity: float = 0.9
-    robot_elasticity: float = 0.3
-    friction: float = 0.4
-    control_period: float = 1.0 / 60.0
-    substeps: int = 4
-    ball_mode: str = 'passive'
-    kick_rate: float = 0.5
-    kick_speed: float = 1.0
-    start_wall_clearance: float = 0.10
-    start_separation: float = 0.30
+    The defaults are the table's (WORLD_SETTINGS), their one source.
+    """
+
+    field_length: float = _default('field_length')
+    field_width: float = _default('field_width')
+    corner_triangles: bool = _default('corner_triangles')
+    corner_size: float = _default('corner_size')
+    robot_size: float = _default('robot_size')
+    robot_mass: float = _default('robot_mass')
+    wheel_base: float = _default('wheel_base')
+    max_wheel_speed: float = _default('max_wheel_speed')
+    max_linear_speed: float = _default('max_linear_speed')
+    max_angular_speed: float = _default('max_angular_speed')
+    max_acceleration: float = _default('max_acceleration')
+    ball_diameter: float = _default('ball_diameter')
+    ball_mass: float = _default('ball_mass')
+    ball_rolling_resistance: float = _default('ball_rolling_resistance')
+    ball_elasticity: float = _default('ball_elasticity')
+    wall_elasticity: float = _default('wall_elasticity')
+    robot_elasticity: float = _default('robot_elasticity')
+    friction: float = _default('friction')
+    control_period: float = _default('control_period')
+    substeps: int = _default('substeps')
+    ball_mode: str = _default('ball_mode')
+    kick_rate: float = _default('kick_rate')
+    kick_speed: float = _default('kick_speed')
+    start_wall_clearance: float = _default('start_wall_clearance')
+    start_separation: float = _default('start_separation')
 
     def __post_init__(self):
         """Refuse a value outside its range, naming the setting."""

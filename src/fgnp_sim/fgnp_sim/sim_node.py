@@ -28,8 +28,8 @@ from .ros_main import spin_node
 from .ros_parameters import applying_callback, declare_settings, validating_callback
 from .ros_qos import clock_qos, command_qos, latched_qos, world_state_qos
 from .ros_views import field_markers, fill_odometry, move_markers, odometry
+from .ros_world_state import fill_world_state
 from .world import Pose, ResetError, World
-from .world_state import fill_world_state
 
 FRAME_ID = 'field'
 RESET_QUEUE = 4096  # sim/reset requests waiting to be served

@@ -1,8 +1,8 @@
 """The WorldState message carries a core State both ways without loss."""
 
 from fgnp_msgs.msg import WorldState
+from fgnp_sim.ros_world_state import fill_world_state, state_row
 from fgnp_sim.world import State, STATE_FIELDS, World
-from fgnp_sim.world_state import fill_world_state, state_row
 import pytest
 
 

@@ -14,8 +14,8 @@ import sys
 import time
 
 from .bench import sample_genomes
-from .evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
-from .signals import interrupt_on_sigterm, INTERRUPTED
+from ..evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
+from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 
 def rss_mb(pid):
@@ -31,7 +31,7 @@ def memory(evaluator):
     """Return {process name: RSS MB} of this process and the spawned pairs."""
     import os
     result = {'evolver': rss_mb(os.getpid())}
-    for namespace, (sim, controller) in sorted(evaluator.children.items()):
+    for namespace, (sim, controller) in sorted(evaluator.spawned_processes().items()):
         result[f'{namespace}/sim'] = rss_mb(sim.pid)
         result[f'{namespace}/controller'] = rss_mb(controller.pid)
     return result
@@ -50,7 +50,8 @@ def main(argv=None):
         p.error('pairs and steps must be >= 1 and minutes > 0')
     import rclpy
 
-    from .evolver_node import EvolverNode, RosEvaluator
+    from ..evolver_node import EvolverNode
+    from ..evaluation.ros import RosEvaluator
     interrupt_on_sigterm()
     rclpy.init()
     node = EvolverNode(namespace='/fgnp_soak')

@@ -10,9 +10,9 @@ import sys
 from fgnp_controller import genome as genomes
 from fgnp_evolver.config import ConfigError, load_config, merge, validate
 from fgnp_evolver.evaluation.local import LocalEvaluator
-from fgnp_evolver.outputs import (load_checkpoint, prepare, RunDirectoryError,
-                                  RunDirectoryReporter)
-from fgnp_evolver.run import evolve, held_out_test
+from fgnp_evolver.evolution import evolve, held_out_test
+from fgnp_evolver.run_directory import (load_checkpoint, prepare, RunDirectoryError,
+                                        RunDirectoryReporter)
 import pytest
 import yaml
 
@@ -118,7 +118,7 @@ def test_held_out_elites_are_tested_on_seeds_never_used_in_training(tmp_path):
 
 def test_best_json_is_the_best_validation_mean(tmp_path):
     from fgnp_evolver.evaluation import evaluate_genome
-    from fgnp_evolver.run import settings_from_config, validation_episodes
+    from fgnp_evolver.evolution import settings_from_config, validation_episodes
     config = small_config(validation={'top': 3, 'episodes': 3})
     state = run(tmp_path, config)
     episodes = validation_episodes(config)
@@ -215,8 +215,8 @@ def test_a_damaged_checkpoint_is_refused(tmp_path):
 
 
 def evolve_command(*args, cwd):
-    return subprocess.run([sys.executable, '-m', 'fgnp_evolver.evolve', '--no-ros', *args],
-                          capture_output=True, text=True, cwd=cwd, timeout=300)
+    return subprocess.run([sys.executable, '-m', 'fgnp_evolver.commands.evolve', '--no-ros',
+                           *args], capture_output=True, text=True, cwd=cwd, timeout=300)
 
 
 @pytest.mark.parametrize('args, words', [
@@ -330,7 +330,7 @@ def test_a_bad_world_in_the_config_is_one_clear_error(world, message):
 
 
 def test_the_configs_world_is_what_every_episode_is_played_and_scored_in(tmp_path):
-    from fgnp_evolver.run import settings_from_config
+    from fgnp_evolver.evolution import settings_from_config
     config = small_config(world={'field_length': 2.2, 'corner_triangles': True})
     for test in (False, True):
         assert settings_from_config(config, test).world == \

@@ -24,9 +24,9 @@ import time
 from fgnp_controller import genome as genomes
 import numpy as np
 
-from .config import load_config
-from .evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
-from .signals import interrupt_on_sigterm, INTERRUPTED
+from ..config import load_config
+from ..evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
+from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 
 def sample_genomes(count, seed=0, instances=None):
@@ -53,7 +53,7 @@ def engine_limit(steps):
 
 def local_rate(genome_list, steps, workers):
     """Return control steps/s of local evaluation with `workers` processes."""
-    from .evaluation.local import LocalEvaluator
+    from ..evaluation.local import LocalEvaluator
     episodes = episodes_for(0, TRAIN_STREAM, 0, 1, steps)
     with LocalEvaluator(workers) as evaluator:
         evaluator.evaluate(genome_list[:max(1, workers)], episodes, EvaluationSettings())
@@ -63,29 +63,6 @@ def local_rate(genome_list, steps, workers):
     return len(genome_list) * steps / elapsed
 
 
-ECHO = """
-import sys
-import rclpy
-from fgnp_msgs.msg import WorldState
-from geometry_msgs.msg import Twist
-from fgnp_sim.ros_main import fast_executor
-from fgnp_sim.ros_qos import command_qos, world_state_qos
-rclpy.init()
-node = rclpy.create_node('bench_echo', namespace=sys.argv[1])
-pub = node.create_publisher(Twist, 'cmd_vel', command_qos())
-reply = Twist()
-node.create_subscription(WorldState, 'world_state', lambda m: pub.publish(reply),
-                         world_state_qos())
-executor = fast_executor()
-executor.add_node(node)
-try:
-    while rclpy.ok():
-        executor.spin_once(timeout_sec=0.1)
-except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-    pass
-"""
-
-
 def dds_limit(round_trips, namespace='/fgnp_bench_echo'):
     """Return lockstep round trips/s between this process and an echo process."""
     import rclpy
@@ -93,7 +70,8 @@ def dds_limit(round_trips, namespace='/fgnp_bench_echo'):
     from geometry_msgs.msg import Twist
     from fgnp_sim.ros_main import fast_executor
     from fgnp_sim.ros_qos import command_qos, world_state_qos
-    echo = subprocess.Popen([sys.executable, '-c', ECHO, namespace], start_new_session=True)
+    echo = subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.commands.bench_echo',
+                             namespace], start_new_session=True)
     context = rclpy.Context()
     rclpy.init(context=context)
     node = rclpy.create_node('bench_ping', namespace=namespace, context=context)
@@ -133,7 +111,8 @@ def ros_rates(pairs_list, steps, episodes_per_pair):
     """Return {pairs: control steps/s in total} of the ros backend with spawned pairs."""
     import rclpy
 
-    from .evolver_node import EvolverNode, RosEvaluator
+    from ..evolver_node import EvolverNode
+    from ..evaluation.ros import RosEvaluator
     rates = {}
     genome = sample_genomes(1)[0]
     for pairs in pairs_list:
@@ -159,29 +138,35 @@ def evolver_peak_rss(population, steps, generations=1):
     """Return the peak RSS (MB) of an `evolve` process at `population` (no ROS, 1 worker)."""
     import tempfile
     with tempfile.TemporaryDirectory() as where:
-        command = [sys.executable, '-m', 'fgnp_evolver.evolve', '--no-ros', '--workers', '1',
-                   '--population', str(population), '--generations', str(generations),
-                   '--steps', str(steps), '--out', os.path.join(where, 'run')]
-        code = f"""
-import resource, subprocess, sys
-subprocess.run({command!r}, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
-"""
-        out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                             check=True).stdout
-    return int(out.split()[-1]) / 1024.0
+        command = [sys.executable, '-m', 'fgnp_evolver.commands.evolve', '--no-ros',
+                   '--workers', '1', '--population', str(population),
+                   '--generations', str(generations), '--steps', str(steps),
+                   '--out', os.path.join(where, 'run')]
+        child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        # wait4 gives this child's own resource use (RUSAGE_CHILDREN would mix in others).
+        _, status, usage = os.wait4(child.pid, 0)
+        child.returncode = os.waitstatus_to_exitcode(status)
+        if child.returncode != 0:
+            raise RuntimeError(f'evolve exited with status {child.returncode}')
+    return usage.ru_maxrss / 1024.0
 
 
-def paper_generation_seconds(workers, steps=1000, population=200):
-    """Return the wall-clock (s) of one paper-scale generation on `workers` processes."""
-    from .evaluation.local import LocalEvaluator
-    from . import ga
-    genome_list = sample_genomes(population, seed=3)
+def generation_seconds(population, steps, instances=None, workers=1, seed=5):
+    """
+    Return the wall-clock (s) of one generation: evaluation and breeding.
+
+    Random genomes of `instances` (the paper's by default) on one training episode of
+    `steps`, on `workers` processes started and warmed up before the clock starts.
+    """
+    from ..evaluation.local import LocalEvaluator
+    from .. import ga
+    genome_list = sample_genomes(population, seed=seed, instances=instances)
     episodes = episodes_for(0, TRAIN_STREAM, 0, 1, steps)
     with LocalEvaluator(workers) as evaluator:
+        evaluator.evaluate(genome_list[:workers], episodes, EvaluationSettings())
         started = time.perf_counter()
         scores = evaluator.evaluate(genome_list, episodes, EvaluationSettings())
-        ga.next_population(genome_list, [s.fitness for s in scores], np.random.default_rng(0))
+        ga.next_population(genome_list, [x.fitness for x in scores], np.random.default_rng(0))
         return time.perf_counter() - started
 
 
@@ -192,21 +177,11 @@ def scaling(population_sizes, step_counts, genome_factors, workers):
     One generation (evaluation and breeding) on `workers` processes, varying one size at a
     time around population 100, 500 steps and the paper genome (25 nodes).
     """
-    from .evaluation.local import LocalEvaluator
-    from . import ga
     base = load_config()['genome']['instances']
     rows = []
 
     def generation(population, steps, instances):
-        genome_list = sample_genomes(population, seed=5, instances=instances)
-        episodes = episodes_for(0, TRAIN_STREAM, 0, 1, steps)
-        with LocalEvaluator(workers) as evaluator:
-            evaluator.evaluate(genome_list[:workers], episodes, EvaluationSettings())
-            started = time.perf_counter()
-            scores = evaluator.evaluate(genome_list, episodes, EvaluationSettings())
-            ga.next_population(genome_list, [x.fitness for x in scores],
-                               np.random.default_rng(0))
-            return time.perf_counter() - started
+        return generation_seconds(population, steps, instances, workers)
     for population in population_sizes:
         rows.append(('population', population, generation(population, 500, base)))
     for steps in step_counts:
@@ -239,7 +214,8 @@ def run(args):
                                                           for k, v in rates.items()},
                           'steps_per_s_total': {str(k): v for k, v in rates.items()}}
     figures['evolver_peak_rss_mb_population_200'] = evolver_peak_rss(200, args.rss_steps)
-    generation = paper_generation_seconds(cores, args.paper_steps, args.paper_population)
+    generation = generation_seconds(args.paper_population, args.paper_steps, workers=cores,
+                                    seed=3)
     scale = (1000 / args.paper_steps) * (200 / args.paper_population)
     if args.scaling:
         figures['scaling'] = [{'vary': what, 'size': size, 'seconds_per_generation': sec}

@@ -2,7 +2,7 @@
 `ros2 run fgnp_evolver evolve`: evolve GNP controllers (Algorithm 2), then test the elites.
 
 Reads `config/evolve.yaml` (the paper's settings) or `--config FILE`; single values can be
-overridden on the command line. Writes a run directory (see fgnp_evolver.outputs), prints a
+overridden on the command line. Writes a run directory (see fgnp_evolver.run_directory), prints a
 progress bar (plain lines when not on a terminal), publishes `/evolver/stats` and
 `/evolver/best_genome`, and at the end tests the top elites on held-out episodes.
 """
@@ -14,12 +14,12 @@ import sys
 
 from fgnp_controller.genome import GenomeError, without_provenance
 
-from .config import ConfigError, load_config, merge, validate
-from .evaluation import BackendError
-from .outputs import (best_genome, load_checkpoint, prepare, ProgressReporter,
-                      RunDirectoryError, RunDirectoryReporter, write_test_report)
-from .run import evolve, held_out_test
-from .signals import interrupt_on_sigterm, INTERRUPTED
+from ..config import ConfigError, load_config, merge, validate
+from ..evaluation import BackendError
+from ..evolution import evolve, held_out_test
+from ..run_directory import (best_genome, load_checkpoint, prepare, ProgressReporter,
+                             RunDirectoryError, RunDirectoryReporter, write_test_report)
+from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 OVERRIDES = ('generations', 'population', 'episodes', 'steps', 'seed', 'backend', 'workers')
 
@@ -74,15 +74,15 @@ def make_evaluator(config, args, node):
     """Return the evaluator of the config's backend."""
     backend = config.get('backend', 'local')
     if backend == 'local':
-        from .evaluation.local import LocalEvaluator
+        from ..evaluation.local import LocalEvaluator
         return LocalEvaluator(config.get('workers', 0))
     if backend == 'cluster':
-        from .evaluation.cluster import ClusterEvaluator
+        from ..evaluation.cluster import ClusterEvaluator
         cluster = config.get('cluster', {})
         return ClusterEvaluator(cluster.get('address', ''), cluster.get('workers', 2))
     if node is None:
         raise ConfigError('the ros backend needs ROS: drop --no-ros')
-    from .evolver_node import RosEvaluator
+    from ..evaluation.ros import RosEvaluator
     ros = config.get('ros', {})
     return RosEvaluator(node, ros.get('workers', 2), spawn=args.spawn_workers is not None,
                         episode_timeout=ros.get('episode_timeout', 60.0),
@@ -91,20 +91,13 @@ def make_evaluator(config, args, node):
 
 def record_best(config, best, directory):
     """Replay the best genome's held-out test episodes in process and write them as a bag."""
-    from fgnp_sim.bag import BagWriter, write_episode
-
-    from .evaluation import episodes_for, play_episodes, TEST_STREAM
-    from .run import settings_from_config
-    genome = without_provenance(best)
+    from ..evaluation import episodes_for, TEST_STREAM
+    from ..evolution import settings_from_config
+    from ..recording import record_episodes
     count = config.get('test', {}).get('episodes', 10) or 1
     episodes = episodes_for(config['seed'], TEST_STREAM, 0, count, config['steps'])
-    played = play_episodes(genome, episodes, settings_from_config(config, test=True),
-                           trace=True)
-    with BagWriter(directory) as bag:
-        stamp = 0
-        for number, (states, _, active) in enumerate(played):
-            states = [s._replace(episode=number) for s in states]
-            stamp = write_episode(bag, states, 1.0 / 60.0, active, start_ns=stamp)
+    played = record_episodes(directory, without_provenance(best), episodes,
+                             settings_from_config(config, test=True))
     print(f'recorded the best individual on {len(played)} held-out episodes: {directory}')
 
 
@@ -122,7 +115,7 @@ def main(argv=None):
         config, state, out = resolve(args)
         if not args.no_ros:
             import rclpy
-            from .evolver_node import EvolverNode, StatsReporter
+            from ..evolver_node import EvolverNode, StatsReporter
             rclpy.init(args=argv)
             node = EvolverNode()
         evaluator = make_evaluator(config, args, node)

@@ -31,7 +31,7 @@ from fgnp_controller.jsonio import (JsonError, read_json, schema_message, write_
 import yaml
 
 from .config import config_hash, ConfigError, validate
-from .run import best_validation, EvolutionState, Reporter, validation_episodes
+from .evolution import best_validation, EvolutionState, Reporter, validation_episodes
 
 CHECKPOINT_FORMAT = 'fgnp-checkpoint'
 CHECKPOINT_VERSION = 1
@@ -268,3 +268,16 @@ def write_test_report(directory, rows):
             f'{table}\n')
     write_text_atomic(os.path.join(directory, 'test_report.md'), text)
     return table
+
+
+def history_without_time(path):
+    """Return a history.csv's text without its wall-clock column."""
+    with open(path) as stream:
+        rows = list(csv.DictReader(stream))
+    fields = [f for f in rows[0] if f != 'elapsed_s']
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator='\n',
+                            extrasaction='ignore')
+    writer.writeheader()
+    writer.writerows(rows)
+    return buffer.getvalue()

@@ -5,7 +5,7 @@ import os
 from fgnp_controller import genome as genomes
 from fgnp_controller.episode import run_episode
 from fgnp_controller.interpreter import Program
-from fgnp_evolver import plots
+from fgnp_evolver import figures
 from fgnp_evolver.fitness import FitnessConfig, score_episode
 from fgnp_sim.world import World
 import numpy as np
@@ -32,7 +32,7 @@ def saved(fig, path):
 
 def test_trajectory_shows_the_recorded_path_to_scale(episode, tmp_path):
     states, score = episode
-    fig = plots.trajectory_figure(states, score)
+    fig = figures.trajectory_figure(states, score)
     ax = fig.axes[0]
     path = next(c for c in ax.collections if c.get_gid() == 'robot_path')
     drawn = path.get_offsets()
@@ -56,7 +56,7 @@ def test_wall_contacts_are_marked(tmp_path):
     states = [world.reset(seed=0, robot=(0.6, 0.0, 0.0), ball=(-0.5, 0.5), max_steps=60)]
     states += [world.step(1.0, 0.0)[0] for _ in range(60)]
     score = score_episode(states, FitnessConfig(), 0.75, 0.65)
-    fig = plots.trajectory_figure(states, score)
+    fig = figures.trajectory_figure(states, score)
     marks = next(c for c in fig.axes[0].collections if c.get_gid() == 'contacts')
     assert len(marks.get_offsets()) == sum(s.wall_contact for s in states) > 0
 
@@ -64,8 +64,8 @@ def test_wall_contacts_are_marked(tmp_path):
 def test_graph_drawing_has_one_shape_per_node(tmp_path):
     document = genomes.load(EXAMPLE)
     document['nodes'].append({'id': 20, 'type': 'speed', 'time': 2, 'next': 1})  # unreachable
-    fig = plots.genome_figure(document, visits={7: 12, 1: 3})
-    shapes = plots.node_shapes(fig)
+    fig = figures.genome_figure(document, visits={7: 12, 1: 3})
+    shapes = figures.node_shapes(fig)
     assert set(shapes) == {n['id'] for n in document['nodes']}
     assert type(shapes[2]).__name__ == 'RegularPolygon'  # the judgement node: a hexagon
     assert shapes[2].numvertices == 6
@@ -76,7 +76,7 @@ def test_graph_drawing_has_one_shape_per_node(tmp_path):
     labels = ' '.join(t.get_text() for t in fig.axes[0].texts)
     assert 'fuzzy_rl\nt=3' in labels and 'visits 12' in labels and 'N' in labels.split()
     saved(fig, tmp_path / 'graph.png')
-    dot = plots.genome_dot(document, {7: 12})
+    dot = figures.genome_dot(document, {7: 12})
     assert dot.count('shape=hexagon') == 1 and dot.count('shape=box') == 7
     assert dot.count('shape=circle') == 1 and 'visits 12' in dot and 'gray70' in dot
     assert dot.count(' -> ') == 4 + 1 + 1 + 4 + 1 + 1  # every connection, with branches
@@ -84,7 +84,7 @@ def test_graph_drawing_has_one_shape_per_node(tmp_path):
 
 def test_visited_nodes_are_highlighted():
     document = genomes.load(EXAMPLE)
-    shapes = plots.node_shapes(plots.genome_figure(document, visits={7: 5}))
+    shapes = figures.node_shapes(figures.genome_figure(document, visits={7: 5}))
     assert tuple(shapes[7].get_facecolor()) != tuple(shapes[1].get_facecolor())
 
 
@@ -96,7 +96,7 @@ def test_history_curves_of_several_runs(tmp_path):
         rows += [f'{g},{offset + 10 * g},{offset + 5 * g},{2.0},{offset + 10 * g},{g},{g}'
                  for g in range(6)]
         (tmp_path / name / 'history.csv').write_text('\n'.join(rows) + '\n')
-    fig = plots.history_figure([tmp_path / 'a' / 'history.csv', tmp_path / 'b' / 'history.csv'])
+    fig = figures.history_figure([tmp_path / 'a' / 'history.csv', tmp_path / 'b' / 'history.csv'])
     lines = {line.get_gid(): line for line in fig.axes[0].lines}
     assert set(lines) == {'best_0', 'mean_0', 'best_1', 'mean_1'}
     assert list(lines['best_1'].get_ydata()) == [100 + 10 * g for g in range(6)]
@@ -113,8 +113,8 @@ def test_arm_curves_average_the_seeds_of_each_arm(tmp_path):
         path = tmp_path / f'{name}.csv'
         path.write_text('\n'.join(rows) + '\n')
         return path
-    fig = plots.arms_figure({'a': [history('a0', 0.0), history('a1', 100.0)],
-                             'b': [history('b0', -50.0)]})
+    fig = figures.arms_figure({'a': [history('a0', 0.0), history('a1', 100.0)],
+                               'b': [history('b0', -50.0)]})
     best = {line.get_gid(): line for line in fig.axes[0].lines}
     mean = {line.get_gid(): line for line in fig.axes[1].lines}
     assert list(best['best_0'].get_ydata()) == [50 + 10 * g for g in range(4)]
@@ -127,7 +127,7 @@ def test_arm_curves_average_the_seeds_of_each_arm(tmp_path):
 def test_animation_writes_a_gif_with_the_frames(episode, tmp_path):
     states, _ = episode
     path = tmp_path / 'episode.gif'
-    frames = plots.write_animation(states[:80], path, every=8)
+    frames = figures.write_animation(states[:80], path, every=8)
     assert frames == 10
     with Image.open(path) as image:
         assert image.n_frames == 10
@@ -135,7 +135,7 @@ def test_animation_writes_a_gif_with_the_frames(episode, tmp_path):
 
 def test_contact_sheet_has_one_panel_per_episode(episode, tmp_path):
     states, score = episode
-    fig = plots.contact_sheet([(states, score, f'elite {k}') for k in range(1, 6)])
+    fig = figures.contact_sheet([(states, score, f'elite {k}') for k in range(1, 6)])
     drawn = [ax for ax in fig.axes if ax.collections]
     assert len(drawn) == 5
     assert [ax.get_title().split('\n')[0] for ax in drawn] == [f'elite {k}' for k in

@@ -17,11 +17,12 @@ import sys
 from fgnp_controller import genome as genomes
 from fgnp_controller.jsonio import write_text_atomic
 from fgnp_sim.bag import read_episodes
+from fgnp_sim.parameters import WorldConfig
 
-from .config import load_config
-from .evaluation import episodes_for, play_episodes, TEST_STREAM
-from .fitness import FitnessConfig, score_episode
-from .run import settings_from_config
+from ..config import load_config
+from ..evaluation import episodes_for, play_episodes, TEST_STREAM
+from ..evolution import settings_from_config
+from ..fitness import FitnessConfig, score_episode
 
 
 def _episode(bag, episode):
@@ -42,33 +43,45 @@ def _save(fig, path):
     print(f'wrote {path}')
 
 
+def _field(args):
+    # The half length and half width (m) of the field the bag was recorded on.
+    for name in ('field_length', 'field_width'):
+        value = getattr(args, name)
+        if not 0.0 < value < float('inf'):
+            raise ValueError(f"--{name.replace('_', '-')} must be a positive length in m")
+    return 0.5 * args.field_length, 0.5 * args.field_width
+
+
 def trajectory(args):
     """Draw one episode of a bag."""
-    from .plots import HALF_LENGTH, HALF_WIDTH, trajectory_figure
+    from ..figures import trajectory_figure
+    half_length, half_width = _field(args)
     number, record = _episode(args.bag, args.episode)
-    score = score_episode(record['states'], FitnessConfig(), HALF_LENGTH, HALF_WIDTH)
+    score = score_episode(record['states'], FitnessConfig(), half_length, half_width)
     name = os.path.basename(os.path.normpath(args.bag))
-    _save(trajectory_figure(record['states'], score, title=f'{name}, episode {number}'),
-          args.output)
+    _save(trajectory_figure(record['states'], score, half_length, half_width,
+                            title=f'{name}, episode {number}'), args.output)
 
 
 def animation(args):
     """Animate one episode of a bag."""
-    from .plots import write_animation
+    from ..figures import write_animation
+    half_length, half_width = _field(args)
     _, record = _episode(args.bag, args.episode)
-    frames = write_animation(record['states'], args.output, every=args.every)
+    frames = write_animation(record['states'], args.output, half_length, half_width,
+                             every=args.every)
     print(f'wrote {args.output} ({frames} frames)')
 
 
 def history(args):
     """Draw fitness curves."""
-    from .plots import history_figure
+    from ..figures import history_figure
     _save(history_figure(args.csv, args.labels), args.output)
 
 
 def graph(args):
     """Draw a genome, and write its DOT."""
-    from .plots import genome_dot, genome_figure, node_entries
+    from ..figures import genome_dot, genome_figure, node_entries
     document = genomes.load(args.genome)
     visits = None
     if args.bag:
@@ -83,10 +96,11 @@ def graph(args):
 
 def contact(args):
     """Replay the top 5 elites of a run on its first held-out episode and draw them."""
-    from .plots import contact_sheet
+    from ..figures import contact_sheet
     config = load_config(os.path.join(args.run, 'config.yaml'))
     episode = episodes_for(config['seed'], TEST_STREAM, 0, 1, config['steps'])
     settings = settings_from_config(config, test=True)
+    world = WorldConfig.from_mapping(settings.world)
     panels = []
     for rank in range(1, 6):
         path = os.path.join(args.run, 'elites', f'elite_{rank}.json')
@@ -96,7 +110,17 @@ def contact(args):
         panels.append((states, score, f'elite {rank}'))
     if not panels:
         raise ValueError(f'{args.run} has no elites/elite_1.json')
-    _save(contact_sheet(panels), args.output)
+    _save(contact_sheet(panels, 0.5 * world.field_length, 0.5 * world.field_width),
+          args.output)
+
+
+def _field_arguments(sub):
+    # A bag holds the states, not the field they were played on: the simulator's settings.
+    for name in ('field_length', 'field_width'):
+        sub.add_argument(f"--{name.replace('_', '-')}", type=float,
+                         default=getattr(WorldConfig, name),
+                         help=f"the simulator's {name} (m) when the bag was recorded "
+                              '(default: %(default)s)')
 
 
 def parser():
@@ -108,12 +132,14 @@ def parser():
     t.add_argument('bag')
     t.add_argument('-o', '--output', required=True)
     t.add_argument('--episode', type=int)
+    _field_arguments(t)
     t.set_defaults(handler=trajectory)
     a = sub.add_parser('animation', help='animated GIF of an episode in a bag')
     a.add_argument('bag')
     a.add_argument('-o', '--output', required=True)
     a.add_argument('--episode', type=int)
     a.add_argument('--every', type=int, default=4, help='steps per frame')
+    _field_arguments(a)
     a.set_defaults(handler=animation)
     h = sub.add_parser('history', help='fitness curves of one or more runs')
     h.add_argument('csv', nargs='+')
