@@ -58,6 +58,16 @@ def test_every_output_file_is_produced(results):
     assert '| gnp_fuzzy_rl |' in stdout
 
 
+def test_best_json_is_the_best_held_out_run_of_the_showcase_arm(results):
+    where, _ = results
+    out = where / 'results'
+    runs = {seed: json.loads((out / 'gnp_orbit' / f'seed_{seed}' / 'held_out.json').read_text())
+            for seed in (0, 1)}
+    seed = max(runs, key=lambda s: runs[s]['held_out']['fitness'])
+    assert (out / 'best.json').read_bytes() == \
+        (out / 'gnp_orbit' / f'seed_{seed}' / 'best.json').read_bytes()
+
+
 def test_the_tables_equal_what_the_per_run_files_give(results):
     where, _ = results
     out = where / 'results'
@@ -158,6 +168,19 @@ def test_a_bad_experiment_config_is_one_line(tmp_path):
                             timeout=120)
     assert result.returncode == 2
     assert 'seeds' in result.stderr and 'Traceback' not in result.stderr
+
+
+def test_a_showcase_that_is_not_an_evolving_arm_is_one_line(tmp_path):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('name: x\nseeds: [0]\nheld_out: {seed: 1, episodes: 1, steps: 1}\n'
+                   'showcase: rules\narms: {a: {kind: evolve, genome: genome.yaml}, '
+                   'rules: {kind: rules}}\n')
+    result = subprocess.run(['ros2', 'run', 'fgnp_evolver', 'experiment', '--config',
+                             str(bad), '--out', str(tmp_path / 'out')], capture_output=True,
+                            text=True, cwd=tmp_path, timeout=120)
+    assert result.returncode == 2, result.stderr
+    assert 'showcase must name an evolving arm (a)' in result.stderr
+    assert 'Traceback' not in result.stderr
 
 
 @pytest.mark.parametrize('name, message', [('nope.yaml', 'no shipped evolve config'),

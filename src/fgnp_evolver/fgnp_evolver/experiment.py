@@ -9,7 +9,8 @@ hand-written rules) play the same episodes. Writes a results directory of small 
     <arm>/held_out.json                                       fixed arms
     summary.json, summary.md     per arm: mean, std, min, max over seeds; the claims; tests
     curves.png                   per arm, the mean over seeds of each generation's best and mean
-    best_trajectory.png, best_graph.png, best.json, showcase_bag/   the best run of arm (a)
+    best_trajectory.png, best_graph.png, best.json, showcase_bag/   the best run (held out)
+                                 of the `showcase` arm (default: the first evolving arm)
 
 The work directories (checkpoints) live under `runs/experiments/<name>`; rerunning the
 command skips finished runs and resumes unfinished ones. No file in the results directory
@@ -61,6 +62,10 @@ def load_experiment(path):
             raise ConfigError(f'{path}: held_out.{key} must be a positive integer')
     if not isinstance(config.get('evolve', {}), dict):
         raise ConfigError(f'{path}: evolve must be a mapping of evolve.yaml keys')
+    evolving = [name for name, arm in config['arms'].items() if arm['kind'] == 'evolve']
+    if 'showcase' in config and config['showcase'] not in evolving:
+        raise ConfigError(f'{path}: showcase must name an evolving arm '
+                          f"({', '.join(evolving) or 'there is none'})")
     return config
 
 
@@ -214,9 +219,9 @@ class Experiment:
                                   for s in self.config['seeds']] for name in runs})
         fig.savefig(os.path.join(self.results, 'curves.png'), dpi=110)
         plt.close(fig)
-        first = next(iter(runs))
-        best = max(runs[first], key=lambda r: r['held_out']['fitness'])
-        self.showcase(first, best['seed'])
+        arm = self.config.get('showcase', next(iter(runs)))
+        best = max(runs[arm], key=lambda r: r['held_out']['fitness'])
+        self.showcase(arm, best['seed'])
 
     def showcase(self, arm, seed):
         """Copy the best genome and draw and record its first held-out episode."""

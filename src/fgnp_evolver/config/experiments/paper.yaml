@@ -10,6 +10,10 @@ held_out:
   steps: 1000
   learn: true                # the controller's test mode: epsilon-greedy, online learning
   epsilon: 0.05
+# results/paper/best.json (and its pictures and bag): the best run of this arm on the
+# held-out episodes. The orbit variant, the evolved controller that does the job; the claims
+# are measured on arm (a) all the same.
+showcase: gnp_orbit
 arms:
   gnp_fuzzy_rl:              # (a) the paper's system
     kind: evolve

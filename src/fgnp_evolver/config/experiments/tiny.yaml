@@ -16,6 +16,7 @@ held_out:
   steps: 60
   learn: true
   epsilon: 0.05
+showcase: gnp_orbit          # best.json: the best run of this arm
 arms:
   gnp_fuzzy_rl:
     kind: evolve
