@@ -24,3 +24,10 @@ python3-foxglove-sdk-pip:
   ubuntu:
     pip:
       packages: [foxglove-sdk]
+python3-cma-pip:
+  debian:
+    pip:
+      packages: [cma]
+  ubuntu:
+    pip:
+      packages: [cma]

@@ -28,9 +28,13 @@ def sample_genomes(count=3):
     rng = np.random.default_rng(42)
     example = genomes.load(os.path.join(get_package_share_directory('fgnp_controller'),
                                         'examples', 'example_pursuit_avoid.json'))
+    from fgnp_controller.nodes.network import WEIGHT_COUNT
+    from fgnp_evolver.neuroevolution import network_genome
+    # The example, random GNPs, and a network of arm (e): every backend plays them all.
     return [example] + [genomes.random_genome(config['instances'], rng,
                                               tuple(config['time_range']))
-                        for _ in range(count - 1)]
+                        for _ in range(count - 2)] + \
+        [network_genome(rng.normal(0.0, 0.5, WEIGHT_COUNT), {})]
 
 
 EPISODES = episodes_for(5, TRAIN_STREAM, 0, 2, STEPS)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 
-EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit')
+EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network')
 
 
 def tiny_config():
@@ -123,6 +123,17 @@ def test_the_orbit_variant_evolves_the_paper_nodes_with_its_own_added(results):
         assert paper_types | {'orbit', 'ball_distance'} == variant_types
         assert 'ball_distance' in variant['judgement_sets']
         assert 'ball_distance' not in paper['judgement_sets']
+
+
+def test_arm_e_evolves_networks_and_is_tested_against_arm_a(results):
+    where, _ = results
+    out = where / 'results'
+    for seed in (0, 1):
+        best = genomes.load(out / 'cmaes_network' / f'seed_{seed}' / 'best.json')
+        assert [n['type'] for n in best['nodes']] == ['start', 'network']
+    summary = json.loads((out / 'summary.json').read_text())
+    test = summary['tests']['gnp_fuzzy_rl vs cmaes_network']
+    assert 0.0 <= test['p_value'] <= 1.0 and test['n'] == [2, 2]
 
 
 def test_rerunning_skips_finished_runs_and_the_same_seeds_give_the_same_files(results):

@@ -17,6 +17,7 @@ ROSDEP_KEYS = {
     'networkx': 'python3-networkx', 'scipy': 'python3-scipy', 'PIL': 'python3-pil',
     'pytest': 'python3-pytest', 'pymunk': 'python3-pymunk-pip',
     'rosbags': 'python3-rosbags-pip', 'foxglove': 'python3-foxglove-sdk-pip',
+    'cma': 'python3-cma-pip',
 }
 # Imported only inside `except ImportError`, with the way to install it in the message.
 OPTIONAL = {'dask'}

@@ -191,10 +191,14 @@ def _validate_node(node, path, ids, start_id, sets):
             raise GenomeError(target_path, f'connection to unknown node id {target}')
         if target == start_id:
             raise GenomeError(target_path, 'a connection may not lead to the start node')
-    if 'params' in node:
-        error = _first_schema_error(_params_validator(kind), node['params'], f'{path}.params')
-        if error:
-            raise error
+    if kind != node_types.START:
+        validator = _params_validator(kind)
+        # Absent params are checked only where the type requires some (the network's
+        # weights): a genome's hundreds of other nodes cost nothing here.
+        if 'params' in node or validator.schema.get('required'):
+            error = _first_schema_error(validator, node.get('params', {}), f'{path}.params')
+            if error:
+                raise error
 
 
 def without_provenance(document):

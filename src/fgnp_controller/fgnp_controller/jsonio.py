@@ -141,7 +141,15 @@ def write_json_atomic(path, value):
     write_text_atomic(path, json.dumps(value, indent=2, allow_nan=False) + '\n')
 
 
-def schema_message(error, limit=300):
-    """Return a JSON Schema error's message, cut to `limit` characters (it quotes the value)."""
+def schema_message(error, limit=300, quoted=60):
+    """
+    Return a JSON Schema error's message within `limit` characters.
+
+    The message quotes the value it refuses first ("[0.0, ...] is too short"): that quote is
+    cut to `quoted` characters so the reason after it always shows.
+    """
     message = error.message
+    value = repr(error.instance)
+    if len(value) > quoted and message.startswith(value):
+        message = value[:quoted] + '...' + message[len(value):]
     return message if len(message) <= limit else message[:limit] + '...'

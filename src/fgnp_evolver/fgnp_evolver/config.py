@@ -80,6 +80,11 @@ SCHEMA = {
         'cluster': {'type': 'object', 'additionalProperties': False, 'properties': {
             'address': {'type': 'string', 'maxLength': 1000},
             'workers': dict(_INT, minimum=1, maximum=1024)}},
+        # gnp: Algorithm 2's operators on GNP genomes; cmaes: arm (e), CMA-ES over the
+        # weights of a fixed network (fgnp_evolver.neuroevolution).
+        'optimizer': {'enum': ['gnp', 'cmaes']},
+        'cmaes': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'sigma': dict(_NUM, exclusiveMinimum=0, maximum=100)}},
     },
 }
 

@@ -26,6 +26,7 @@ from . import ga
 from .evaluation import (episodes_for, EvaluationSettings, GA_STREAM, TEST_STREAM, TRAIN_STREAM,
                          VALIDATION_STREAM)
 from .fitness import FitnessConfig
+from .neuroevolution import NetworkStrategy, resumed_strategy
 
 ELITES_KEPT = 5  # elite genome files written after every generation
 
@@ -43,6 +44,7 @@ class EvolutionState:
     stagnant: int = 0
     elapsed: float = 0.0  # s of evolution before this process
     elites: list = field(default_factory=list)  # best of the last generation, with scores
+    tells: list = field(default_factory=list)  # optimizer cmaes: each generation's fitness
 
     def to_dict(self):
         """Return the state as plain JSON data."""
@@ -70,7 +72,10 @@ def settings_from_config(config, test=False):
 
 
 def initial_state(config):
-    """Return generation 0: random genomes from the config, drawn from the run seed."""
+    """Return generation 0: random genomes (or CMA-ES's first networks) from the run seed."""
+    if config.get('optimizer', 'gnp') == 'cmaes':
+        strategy = NetworkStrategy(config)
+        return EvolutionState(0, strategy.ask(), strategy.rng.bit_generator.state)
     rng = np.random.default_rng(np.random.SeedSequence(config['seed'],
                                                        spawn_key=(GA_STREAM,)))
     genome_config = config.get('genome', {})
@@ -117,6 +122,9 @@ def validation_episodes(config):
 def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
     """Run (or continue) an evolution to `config['generations']`; return the final state."""
     state = state or initial_state(config)
+    # Arm (e): CMA-ES breeds instead of Algorithm 2's operators (no hill climbing either).
+    strategy = resumed_strategy(config, state) \
+        if config.get('optimizer', 'gnp') == 'cmaes' else None
     validation = validation_episodes(config)
     validation_top = config.get('validation', {}).get('top', 0) if validation else 0
     rng = np.random.default_rng()
@@ -135,7 +143,7 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         scores = list(evaluator.evaluate(population, episodes, settings))
         state.evaluations += len(population) * len(episodes)
         every, stagnation = climbing.get('every', 0), climbing.get('stagnation', 0)
-        if climbing.get('top', 0) and climbing.get('budget', 0) and (
+        if strategy is None and climbing.get('top', 0) and climbing.get('budget', 0) and (
                 (every and (g + 1) % every == 0) or (stagnation and state.stagnant >= stagnation)):
             for index in ga.ranking([s.fitness for s in scores])[:climbing['top']]:
                 population[index], scores[index], used = ga.hill_climb(
@@ -178,10 +186,17 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         state.elites = [{'genome': population[i], 'generation': g, **score_dict(scores[i])}
                         for i in order[:keep]]
         # Bred even after the last generation, so a resume with more generations goes on.
-        state.population = ga.next_population(
-            population, fitnesses, rng, selection.get('tournament_size', 5),
-            config.get('mutation_probability', 0.1), config.get('crossover_probability', 0.5))
-        state.rng_state = rng.bit_generator.state
+        if strategy is not None:
+            strategy.tell(fitnesses)
+            state.tells.append(fitnesses)
+            state.population = strategy.ask()
+            state.rng_state = strategy.rng.bit_generator.state
+        else:
+            state.population = ga.next_population(
+                population, fitnesses, rng, selection.get('tournament_size', 5),
+                config.get('mutation_probability', 0.1),
+                config.get('crossover_probability', 0.5))
+            state.rng_state = rng.bit_generator.state
         state.generation = g + 1
         for reporter in reporters:
             reporter.generation(config, state, row)

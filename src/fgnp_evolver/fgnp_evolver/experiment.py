@@ -53,6 +53,9 @@ def load_experiment(path):
     for name, arm in config['arms'].items():
         if not isinstance(arm, dict) or arm.get('kind') not in KINDS:
             raise ConfigError(f'{path}: arms.{name}.kind must be one of {", ".join(KINDS)}')
+        if arm['kind'] == 'evolve' and 'genome' not in arm and 'config' not in arm:
+            raise ConfigError(f'{path}: arms.{name}: an evolving arm names a genome or a '
+                              'config')
         if 'config' in arm and not os.path.isfile(shipped_config_path(arm['config'])):
             raise ConfigError(f'{path}: arms.{name}.config: no shipped evolve config '
                               f"{arm['config']!r} in {os.path.dirname(default_config_path())}")
@@ -78,16 +81,20 @@ def _genome_config(name):
 
 def run_config(experiment, arm, seed):
     """Return the evolve config of one run of an evolving arm."""
-    genome = _genome_config(arm['genome'])
-    config = merge(load_config(), experiment.get('evolve', {}))
-    config = merge(config, {'seed': seed, 'genome': {
-        'instances': genome['instances'], 'time_range': genome['time_range'],
-        'fuzzy_rl_model': genome.get('fuzzy_rl_model', genomes.DEFAULT_MODEL)}})
-    config['genome']['instances'] = genome['instances']  # replace, do not merge the types
+    config = load_config()
+    if 'genome' in arm:
+        genome = _genome_config(arm['genome'])
+        config = merge(config, {'genome': {
+            'instances': genome['instances'], 'time_range': genome['time_range'],
+            'fuzzy_rl_model': genome.get('fuzzy_rl_model', genomes.DEFAULT_MODEL)}})
+        config['genome']['instances'] = genome['instances']  # replace, do not merge types
     if 'config' in arm:
-        # A variant: a shipped partial evolve config on top (its node types are added).
+        # A variant: a shipped partial evolve config on top (its node types are added, or
+        # another optimizer is named).
         config = merge(config, read_yaml_mapping(shipped_config_path(arm['config'])))
-    return validate(config, f"arm {arm['genome']}, seed {seed}")
+    # The experiment's overrides last: they hold for every arm (a tiny experiment's sizes).
+    config = merge(merge(config, experiment.get('evolve', {})), {'seed': seed})
+    return validate(config, f"arm {arm.get('genome', arm.get('config'))}, seed {seed}")
 
 
 def held_out_settings(experiment, fitness=None):

@@ -211,28 +211,31 @@ def arms_figure(arms):
     Return the fitness curves of several arms, each the mean over its seeds' runs.
 
     `arms` maps an arm's name to its runs' history.csv paths. Left: the generation's best,
-    with a band from the lowest to the highest seed; right: the population's mean.
+    with a band from the lowest to the highest seed; right: the population's mean. Against
+    the episodes played so far (the seeds' mean), so that arms of other population sizes
+    and generation counts (arm (e)) compare at the same budget.
     """
     fig, (best_ax, mean_ax) = plt.subplots(1, 2, figsize=(11, 4.4), sharex=True)
     colours = plt.rcParams['axes.prop_cycle'].by_key()['color']
     for k, (name, paths) in enumerate(arms.items()):
         histories = [read_history(path) for path in paths]
         length = min(len(h['generation']) for h in histories)
-        generation = histories[0]['generation'][:length] + 1
+        played = np.mean([h['evaluations'][:length] for h in histories], axis=0) / 1000.0
         best = np.array([h['best_fitness'][:length] for h in histories])
         mean = np.array([h['mean_fitness'][:length] for h in histories])
         colour = colours[k % len(colours)]
         label = f'{name} ({len(paths)} seeds)'
-        best_ax.plot(generation, best.mean(axis=0), color=colour, lw=1.8, label=label,
+        best_ax.plot(played, best.mean(axis=0), color=colour, lw=1.8, label=label,
                      gid=f'best_{k}')
-        best_ax.fill_between(generation, best.min(axis=0), best.max(axis=0), color=colour,
+        best_ax.fill_between(played, best.min(axis=0), best.max(axis=0), color=colour,
                              alpha=0.15)
-        mean_ax.plot(generation, mean.mean(axis=0), color=colour, lw=1.8, label=label,
+        mean_ax.plot(played, mean.mean(axis=0), color=colour, lw=1.8, label=label,
                      gid=f'mean_{k}')
     best_ax.set_title("generation's best (band: lowest to highest seed)", fontsize=10)
     mean_ax.set_title("population's mean", fontsize=10)
     for ax in (best_ax, mean_ax):
         _fitness_axes(ax)
+        ax.set_xlabel('episodes played (thousands)')
     fig.tight_layout()
     return fig
 

@@ -89,6 +89,7 @@ STATE_SCHEMA = {
         'stagnant': _INT,
         'elapsed': {'type': 'number', 'minimum': 0},
         'elites': {'type': 'array', 'items': _SCORED},
+        'tells': {'type': 'array', 'items': {'type': 'array', 'items': _NUMBER}},
     },
 }
 
@@ -125,6 +126,15 @@ def _state_problem(fields, config):
             genomes.validate(genome)
         except genomes.GenomeError as error:
             return f'{where}: {error}'
+    if config.get('optimizer', 'gnp') == 'cmaes':
+        if len(fields.get('tells', [])) != fields['generation']:
+            return (f"$.state.tells: {len(fields.get('tells', []))} fitness lists for "
+                    f"generation {fields['generation']}")
+        from .neuroevolution import ReplayError, resumed_strategy
+        try:
+            resumed_strategy(config, EvolutionState(**fields))
+        except ReplayError as error:
+            return f'$.state.tells: {error}'
     return None
 
 

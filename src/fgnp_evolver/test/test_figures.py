@@ -108,8 +108,8 @@ def test_arm_curves_average_the_seeds_of_each_arm(tmp_path):
     def history(name, offset):
         rows = ['generation,best_fitness,mean_fitness,std_fitness,best_ever_fitness,'
                 'evaluations']
-        rows += [f'{g},{offset + 10 * g},{offset + 5 * g},2.0,{offset + 10 * g},{g}'
-                 for g in range(4)]
+        rows += [f'{g},{offset + 10 * g},{offset + 5 * g},2.0,{offset + 10 * g},'
+                 f'{1000 * (g + 1) + offset}' for g in range(4)]
         path = tmp_path / f'{name}.csv'
         path.write_text('\n'.join(rows) + '\n')
         return path
@@ -120,7 +120,9 @@ def test_arm_curves_average_the_seeds_of_each_arm(tmp_path):
     assert list(best['best_0'].get_ydata()) == [50 + 10 * g for g in range(4)]
     assert list(mean['mean_0'].get_ydata()) == [50 + 5 * g for g in range(4)]
     assert list(best['best_1'].get_ydata()) == [-50 + 10 * g for g in range(4)]
-    assert list(best['best_1'].get_xdata()) == [1, 2, 3, 4]
+    # Against the episodes played (thousands), the seeds' mean: 1000 (g + 1) + the offset.
+    assert list(best['best_0'].get_xdata()) == pytest.approx([1.05, 2.05, 3.05, 4.05])
+    assert list(best['best_1'].get_xdata()) == pytest.approx([0.95, 1.95, 2.95, 3.95])
     saved(fig, tmp_path / 'arms.png')
 
 

@@ -110,9 +110,9 @@ class ProcessingNode:
 
 
 def _builtin_types():
-    from . import judgement, processing
+    from . import judgement, network, processing
     types = {}
-    for module in (judgement, processing):
+    for module in (judgement, processing, network):
         for cls in module.TYPES:
             types[cls.type_name] = cls
     return types

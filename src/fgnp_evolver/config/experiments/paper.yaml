@@ -25,6 +25,9 @@ arms:
     kind: evolve
     genome: genome.yaml
     config: evolve_orbit.yaml
+  cmaes_network:             # (e) CMA-ES over a small neural controller, the same budget
+    kind: evolve
+    config: evolve_cmaes.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)

@@ -28,3 +28,6 @@ arms:
     kind: evolve
     genome: genome.yaml
     config: evolve_orbit.yaml
+  cmaes_network:
+    kind: evolve
+    config: evolve_cmaes.yaml
