@@ -12,6 +12,7 @@ held_out:
   steps: 1000
   learn: true
   epsilon: 0.05
+showcase: gnp_orbit
 arms:
   gnp_fuzzy_rl:
     kind: evolve
@@ -23,6 +24,9 @@ arms:
     kind: evolve
     genome: genome.yaml
     config: evolve_orbit.yaml
+  cmaes_network:
+    kind: evolve
+    config: evolve_cmaes.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
