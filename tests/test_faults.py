@@ -140,6 +140,60 @@ def test_a_signal_stops_the_evolver_and_its_spawned_workers(tmp_path, sig):
     assert state.generation >= 1
 
 
+def _descendants(pid):
+    # Every process below `pid` (the local backend's workers are the fork server's children).
+    children = {}
+    for name in os.listdir('/proc'):
+        if name.isdigit():
+            try:
+                with open(f'/proc/{name}/stat') as stream:
+                    parent = int(stream.read().rsplit(')', 1)[1].split()[1])
+            except (OSError, ValueError, IndexError):
+                continue
+            children.setdefault(parent, []).append(int(name))
+    found, todo = [], [pid]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            found.append(child)
+            todo.append(child)
+    return found
+
+
+def _running(pid):
+    try:
+        with open(f'/proc/{pid}/stat') as stream:
+            return stream.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except OSError:
+        return False
+
+
+def test_ctrl_c_to_the_terminal_stops_the_local_backend_in_one_line(tmp_path):
+    # Ctrl-C signals the whole foreground process group: the evolver, its fork server and
+    # its workers. One line from the evolver, nothing from the workers, nobody left.
+    run = subprocess.Popen(['ros2', 'run', 'fgnp_evolver', 'evolve', '--no-ros', '--workers',
+                            '2', '--generations', '50', '--population', '40', '--steps', '300',
+                            '--out', str(tmp_path / 'run')], cwd=tmp_path,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                           start_new_session=True)
+    family = []
+    try:
+        wait_for(lambda: (tmp_path / 'run' / 'checkpoint.json').is_file() or
+                 run.poll() is not None, 'the first generation', timeout=300)
+        family = _descendants(run.pid)
+        os.killpg(run.pid, signal.SIGINT)
+        _, err = run.communicate(timeout=60)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    assert run.returncode == 130, err
+    assert 'resume with --resume' in err
+    assert 'Traceback' not in err and 'KeyboardInterrupt' not in err and 'Process ' not in err
+    assert len(family) >= 3  # the fork server and the two workers were there
+    wait_for(lambda: not any(_running(pid) for pid in family), 'the workers to end',
+             timeout=30)
+
+
 def test_a_lost_cluster_worker_has_its_tasks_re_run(local_scores):
     from fgnp_evolver.evaluation.cluster import ClusterEvaluator
     genome_list = sample_genomes(2) * 6

@@ -2,8 +2,16 @@
 
 import multiprocessing
 import os
+import signal
 
 from . import evaluate_genome, Evaluator
+
+
+def _worker_start():
+    # Ctrl-C in a terminal signals the whole process group: the evolver stops its workers
+    # (close), so a worker has nothing to do with SIGINT but print a KeyboardInterrupt. The
+    # fork server ignores it too. (SIGTERM keeps its default: close() sends it.)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _evaluate_task(task):
@@ -23,7 +31,7 @@ class LocalEvaluator(Evaluator):
         if self.workers > 1:
             # forkserver: safe even when the parent has started DDS threads.
             context = multiprocessing.get_context('forkserver')
-            self.pool = context.Pool(self.workers)
+            self.pool = context.Pool(self.workers, initializer=_worker_start)
 
     def evaluate(self, genomes, episodes, settings):
         """Play every genome on the episodes; results in the genomes' order."""
