@@ -42,6 +42,29 @@ class Processes:
                 self.stop(child, signal.SIGTERM)
 
 
+def interrupt_when(run, ready, what, sig, group=False, before=None, timeout=300):
+    """
+    Signal a running command once `ready()` holds; return its stderr once it has exited.
+
+    `group`: the whole process group, as Ctrl-C in a terminal does. `before()` runs just
+    before the signal. A command still running 60 s after it is killed by its handle.
+    """
+    try:
+        wait_for(lambda: ready() or run.poll() is not None, what, timeout=timeout)
+        if before is not None:
+            before()
+        if group:
+            os.killpg(run.pid, sig)
+        else:
+            run.send_signal(sig)
+        _, err = run.communicate(timeout=60)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    return err
+
+
 @pytest.fixture
 def processes():
     procs = Processes()

@@ -7,7 +7,7 @@ import os
 import signal
 import subprocess
 
-from conftest import wait_for
+from conftest import interrupt_when
 from fgnp_controller import genome as genomes
 import numpy as np
 import pytest
@@ -154,15 +154,9 @@ def test_sigterm_stops_the_experiment_and_the_same_command_resumes_it(results):
                '--out', str(where / 'stopped'), '--work', str(where / 'stopped_work')]
     run = subprocess.Popen(command, cwd=where, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True)
-    try:
-        wait_for(lambda: list((where / 'stopped_work').glob('*/seed_*/checkpoint.json')) or
-                 run.poll() is not None, 'the first checkpoint', timeout=300)
-        run.send_signal(signal.SIGTERM)
-        _, err = run.communicate(timeout=60)
-    finally:
-        if run.poll() is None:
-            run.kill()
-            run.wait()
+    checkpoints = (where / 'stopped_work').glob
+    err = interrupt_when(run, lambda: list(checkpoints('*/seed_*/checkpoint.json')),
+                         'the first checkpoint', signal.SIGTERM)
     assert run.returncode == 130, err
     assert 'run the same command again to resume' in err and 'Traceback' not in err
     again = subprocess.run(command, cwd=where, capture_output=True, text=True, timeout=600)

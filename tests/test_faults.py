@@ -9,7 +9,7 @@ import subprocess
 import sys
 import time
 
-from conftest import reclaim_shared_memory, SHM, wait_for
+from conftest import interrupt_when, reclaim_shared_memory, SHM, wait_for
 from fgnp_evolver.evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
 from fgnp_evolver.evaluation.local import LocalEvaluator
 import pytest
@@ -122,15 +122,8 @@ def test_a_signal_stops_the_evolver_and_its_spawned_workers(tmp_path, sig):
                             '--spawn-workers', '1', '--out', str(tmp_path / 'run')],
                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True)
-    try:
-        wait_for(lambda: (tmp_path / 'run' / 'checkpoint.json').is_file() or
-                 run.poll() is not None, 'the first generation', timeout=300)
-        run.send_signal(sig)
-        out, err = run.communicate(timeout=60)
-    finally:
-        if run.poll() is None:
-            run.kill()
-            run.wait()
+    err = interrupt_when(run, (tmp_path / 'run' / 'checkpoint.json').is_file,
+                         'the first generation', sig)
     assert run.returncode == 130, err
     assert 'resume with --resume' in err and 'Traceback' not in err
     listed = subprocess.run(['ps', '-eo', 'args'], capture_output=True, text=True).stdout
@@ -176,16 +169,9 @@ def test_ctrl_c_to_the_terminal_stops_the_local_backend_in_one_line(tmp_path):
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                            start_new_session=True)
     family = []
-    try:
-        wait_for(lambda: (tmp_path / 'run' / 'checkpoint.json').is_file() or
-                 run.poll() is not None, 'the first generation', timeout=300)
-        family = _descendants(run.pid)
-        os.killpg(run.pid, signal.SIGINT)
-        _, err = run.communicate(timeout=60)
-    finally:
-        if run.poll() is None:
-            run.kill()
-            run.wait()
+    err = interrupt_when(run, (tmp_path / 'run' / 'checkpoint.json').is_file,
+                         'the first generation', signal.SIGINT, group=True,
+                         before=lambda: family.extend(_descendants(run.pid)))
     assert run.returncode == 130, err
     assert 'resume with --resume' in err
     assert 'Traceback' not in err and 'KeyboardInterrupt' not in err and 'Process ' not in err
