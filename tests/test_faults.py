@@ -160,9 +160,11 @@ def _running(pid):
         return False
 
 
-def test_ctrl_c_to_the_terminal_stops_the_local_backend_in_one_line(tmp_path):
-    # Ctrl-C signals the whole foreground process group: the evolver, its fork server and
-    # its workers. One line from the evolver, nothing from the workers, nobody left.
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_a_signal_to_the_process_group_stops_the_local_backend_in_one_line(tmp_path, sig):
+    # Ctrl-C (SIGINT) and a service's stop (SIGTERM) signal the whole process group: the
+    # evolver, its fork server and its workers. One line from the evolver, nothing from the
+    # workers, nobody left (a Pool once waited for ever for a killed worker's task).
     run = subprocess.Popen(['ros2', 'run', 'fgnp_evolver', 'evolve', '--no-ros', '--workers',
                             '2', '--generations', '50', '--population', '40', '--steps', '300',
                             '--out', str(tmp_path / 'run')], cwd=tmp_path,
@@ -170,7 +172,7 @@ def test_ctrl_c_to_the_terminal_stops_the_local_backend_in_one_line(tmp_path):
                            start_new_session=True)
     family = []
     err = interrupt_when(run, (tmp_path / 'run' / 'checkpoint.json').is_file,
-                         'the first generation', signal.SIGINT, group=True,
+                         'the first generation', sig, group=True,
                          before=lambda: family.extend(_descendants(run.pid)))
     assert run.returncode == 130, err
     assert 'resume with --resume' in err
