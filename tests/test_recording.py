@@ -90,6 +90,27 @@ def test_recorder_writes_exactly_what_was_published_and_finishes_on_sigterm(ros,
         assert [t.angular.z for t in twists] == [-float(s) for s in range(0, 120, 2)]
 
 
+def test_a_recorder_stopped_right_after_a_burst_writes_every_acknowledged_message(
+        ros, processes, tmp_path):
+    # Stopped the moment the last of 3,000 states is acknowledged, the recorder still has a
+    # backlog to write: it drains until the messages stop coming, not for a fixed moment.
+    node, executor = ros
+    bag = tmp_path / 'bag'
+    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
+                               'world_state', '--ros-args', '-r', '__ns:=/rec_burst')
+    states = node.create_publisher(WorldState, '/rec_burst/world_state',
+                                   QoSProfile(depth=4000, reliability=ReliabilityPolicy.RELIABLE))
+    wait_for(states.get_subscription_count, 'the recorder to subscribe',
+             lambda timeout: executor.spin_once(timeout_sec=timeout))
+    for step in range(3000):
+        states.publish(WorldState(episode=1, step=step))
+    assert states.wait_for_all_acked()
+    code, _, err = processes.stop(recorder, signal.SIGTERM, timeout=60.0)
+    assert code == 0, err
+    assert [m.step for m in read_with_mcap(bag, '/rec_burst/world_state')] == \
+        list(range(3000))
+
+
 def test_the_mcap_file_has_the_ros2_profile_and_schemas(ros, processes, tmp_path):
     from mcap.reader import make_reader
     node, executor = ros

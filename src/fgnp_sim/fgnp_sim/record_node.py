@@ -27,6 +27,10 @@ class RecordNode(Node):
         self.recorder = Recorder(self, directory, topics, strict=strict)
         self.get_logger().info(f'recording into {directory}')
 
+    def activity(self):
+        """Return how many messages were recorded so far (stopping drains until it stays)."""
+        return sum(self.recorder.counts().values())
+
     def destroy_node(self):
         """Finish the bag, then destroy the node."""
         counts = self.recorder.counts()

@@ -13,12 +13,13 @@ import importlib.util
 import os
 import re
 
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .bag import BagWriter, qos
 
 DEFAULT_TOPICS = ('world_state', 'cmd_vel', 'robot/pose', 'ball/pose',
                   'controller/active_node', '/clock')
+BEST_EFFORT_DEPTH = 1000  # samples a best-effort topic's reader holds before it drops
 _TYPE_NAME = re.compile(r'^([a-z][a-z0-9_]*)/msg/([A-Z][A-Za-z0-9]*)$')
 
 
@@ -107,11 +108,16 @@ class Recorder:
                            p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL,
                            p.qos_profile.depth) for p in publishers]
             self.bag.add_topic(topic, type_name, offered)
-            profile = QoSProfile(depth=max(depth, 100),
-                                 reliability=ReliabilityPolicy.RELIABLE if reliable
-                                 else ReliabilityPolicy.BEST_EFFORT,
-                                 durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
-                                 else DurabilityPolicy.VOLATILE)
+            # Reliable topics are kept whole (KEEP_ALL): with a bounded history a recorder
+            # starved of CPU lost acknowledged samples (depth is not in discovery, so the
+            # publisher's own is unknown here). Best-effort topics keep a deep last-N.
+            profile = QoSProfile(
+                history=HistoryPolicy.KEEP_ALL if reliable else HistoryPolicy.KEEP_LAST,
+                depth=max(depth, BEST_EFFORT_DEPTH),
+                reliability=ReliabilityPolicy.RELIABLE if reliable
+                else ReliabilityPolicy.BEST_EFFORT,
+                durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
+                else DurabilityPolicy.VOLATILE)
             self.subscriptions[topic] = self.node.create_subscription(
                 cls, topic, lambda data, t=topic: self._write(t, data), profile, raw=True)
             self.node.get_logger().info(f'recording {topic} ({type_name})')
