@@ -52,6 +52,15 @@ def test_local_pool_equals_in_process(local_scores):
         assert evaluator.evaluate(sample_genomes(), EPISODES, SETTINGS) == local_scores
 
 
+def test_an_error_in_a_worker_is_raised_and_the_pool_goes_on_as_before(local_scores):
+    broken = dict(sample_genomes()[0], steering_gain='fast')  # fails inside a worker
+    with LocalEvaluator(2) as evaluator:
+        with pytest.raises(ValueError, match='fast'):
+            evaluator.evaluate(sample_genomes() + [broken], EPISODES, SETTINGS)
+        # No reply of the failed call is taken for this one's.
+        assert evaluator.evaluate(sample_genomes(), EPISODES, SETTINGS) == local_scores
+
+
 def test_cluster_is_bit_identical_to_local(local_scores):
     from fgnp_evolver.evaluation.cluster import ClusterEvaluator
     with ClusterEvaluator(workers=2) as evaluator:

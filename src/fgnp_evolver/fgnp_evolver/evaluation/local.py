@@ -52,26 +52,30 @@ class LocalEvaluator(Evaluator):
         self.workers = min(workers, cores) if workers else cores
         self.processes, self.connections = [], []
         if self.workers > 1:
-            # forkserver: safe even when the parent has started DDS threads.
-            context = multiprocessing.get_context('forkserver')
-            try:
-                for _ in range(self.workers):
-                    mine, theirs = context.Pipe()
-                    process = context.Process(target=_worker_main, args=(theirs,),
-                                              daemon=True)
-                    process.start()
-                    theirs.close()
-                    self.processes.append(process)
-                    self.connections.append(mine)
-            except BaseException:
-                self.close()
-                raise
+            self._start()
+
+    def _start(self):
+        # forkserver: safe even when the parent has started DDS threads.
+        context = multiprocessing.get_context('forkserver')
+        try:
+            for _ in range(self.workers):
+                mine, theirs = context.Pipe()
+                process = context.Process(target=_worker_main, args=(theirs,), daemon=True)
+                process.start()
+                theirs.close()
+                self.processes.append(process)
+                self.connections.append(mine)
+        except BaseException:
+            self.close()
+            raise
 
     def evaluate(self, genomes, episodes, settings):
         """Play every genome on the episodes; results in the genomes' order."""
         tasks = [(genome, episodes, settings) for genome in genomes]
-        if not self.processes:
+        if self.workers <= 1:
             return [_evaluate_task(task) for task in tasks]
+        if not self.processes:
+            self._start()  # after an evaluation that ended in an error: fresh workers
         size = max(1, len(tasks) // (4 * self.workers))
         chunks = [tasks[k:k + size] for k in range(0, len(tasks), size)]
         results = [None] * len(chunks)
@@ -83,21 +87,27 @@ class LocalEvaluator(Evaluator):
             if index is not None:
                 connection.send(chunks[index])
                 busy[connection] = index
-        for connection in self.connections:
-            hand_out(connection)
-        while busy:
-            # A timeout, so that a signal (KeyboardInterrupt) is acted on within _POLL.
-            for connection in wait(list(busy), timeout=_POLL):
-                index = busy.pop(connection)
-                try:
-                    kind, value = connection.recv()
-                except (EOFError, OSError):
-                    raise BackendError('a local worker process ended while it played '
-                                       'episodes (was it killed?)') from None
-                if kind == 'error':
-                    raise value
-                results[index] = value
+        try:
+            for connection in self.connections:
                 hand_out(connection)
+            while busy:
+                # A timeout, so that a signal (KeyboardInterrupt) is acted on within _POLL.
+                for connection in wait(list(busy), timeout=_POLL):
+                    index = busy.pop(connection)
+                    try:
+                        kind, value = connection.recv()
+                    except (EOFError, OSError):
+                        raise BackendError('a local worker process ended while it played '
+                                           'episodes (was it killed?)') from None
+                    if kind == 'error':
+                        raise value
+                    results[index] = value
+                    hand_out(connection)
+        except BaseException:
+            # The other workers' replies are still on their way: they must never be taken
+            # for the next evaluation's, so these workers go and the next call starts anew.
+            self.close()
+            raise
         return [score for chunk in results for score in chunk]
 
     def close(self):
