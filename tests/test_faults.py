@@ -39,13 +39,16 @@ def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchang
     try:
         pair = evaluator.pairs[0]
         doomed = evaluator.spawned_processes()[pair.namespace][victim]
-        original = pair.receive
+        original = pair._loaded
 
-        def kill_at_step_50(msg):
-            original(msg)
-            if msg.step == 50 and doomed.poll() is None:
+        def kill_as_the_episode_starts(future):
+            # Right after the reset is asked for: the episode cannot end on this pair (a
+            # kill at step 50 of what the evolver had seen came, on a busy machine, after
+            # the simulator had played all 120 steps).
+            original(future)
+            if doomed.poll() is None:
                 doomed.send_signal(signal.SIGKILL)
-        pair.receive = kill_at_step_50
+        pair._loaded = kill_as_the_episode_starts
         scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
         assert doomed.poll() == -signal.SIGKILL
         assert evaluator.reruns >= 1
