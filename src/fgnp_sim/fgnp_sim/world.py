@@ -306,8 +306,11 @@ class World:
         c = self.config
         if c.kick_rate <= 0.0:
             return -1
-        seconds = self.rng.exponential(1.0 / c.kick_rate)
-        return self.step_count + max(1, int(round(seconds / c.control_period)))
+        steps = self.rng.exponential(1.0 / c.kick_rate) / c.control_period
+        if not math.isfinite(steps):
+            # A rate so small (subnormal) that its mean interval overflows: no kick comes.
+            return -1
+        return self.step_count + max(1, int(round(steps)))
 
     def _kick(self):
         c = self.config

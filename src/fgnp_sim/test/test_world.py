@@ -2,7 +2,7 @@
 
 import math
 
-from fgnp_sim.parameters import WorldConfig
+from fgnp_sim.parameters import WORLD_SETTINGS, WorldConfig
 from fgnp_sim.world import Pose, ResetError, sanitise_command, wheel_speeds, World
 import numpy as np
 import pytest
@@ -103,6 +103,35 @@ def test_kicked_ball_moves_from_the_seed():
     world.reset(seed=3, robot=Pose(-0.6, -0.5, 0.0), ball=Pose(0.3, 0.2))
     states = drive(world, 0.0, 0.0, 200)
     assert math.hypot(states[-1].ball_x - 0.3, states[-1].ball_y - 0.2) > 0.01
+
+
+def extreme_values(setting):
+    """In-range values at the edges of float range: the ends, subnormal and tiny."""
+    values = {setting.low, setting.high, math.nextafter(setting.low, math.inf),
+              math.nextafter(setting.high, 0.0), 5e-324, 1e-308, 1e-300}
+    return sorted(int(v) if setting.integer else v for v in values
+                  if setting.low <= v <= setting.high)
+
+
+def test_every_world_setting_at_the_edge_of_float_range_plays_an_episode():
+    # A kick rate of 5e-324 1/s once made the mean interval infinite and the next reset
+    # raised OverflowError (found by the parameter fuzz target): the simulator died.
+    played = 0
+    for setting in WORLD_SETTINGS:
+        if setting.choices or isinstance(setting.default, bool):
+            continue
+        for value in extreme_values(setting):
+            overrides = {'ball_mode': 'kicked', 'kick_rate': 100.0, setting.name: value}
+            try:
+                world = World(WorldConfig(**overrides))
+                world.reset(seed=1, max_steps=60)
+            except (ValueError, ResetError):
+                continue  # refused with a reason: a clear error
+            for step in range(60):
+                state, _ = world.step(2.0 * math.sin(step), 20.0 * math.cos(step / 7))
+            assert all(math.isfinite(v) for v in state[2:14]), (setting.name, value)
+            played += 1
+    assert played > 100
 
 
 def run_episode(seed, config=None, steps=1000):
