@@ -58,12 +58,13 @@ def test_every_output_file_is_produced(results):
     assert '| gnp_fuzzy_rl |' in stdout
 
 
-def test_best_json_is_the_best_held_out_run_of_the_showcase_arm(results):
+def test_best_json_is_the_best_held_out_run_of_the_showcase_arm_without_contact(results):
     where, _ = results
     out = where / 'results'
     runs = {seed: json.loads((out / 'gnp_orbit' / f'seed_{seed}' / 'held_out.json').read_text())
             for seed in (0, 1)}
-    seed = max(runs, key=lambda s: runs[s]['held_out']['fitness'])
+    clean = [s for s in runs if runs[s]['held_out']['wall_contacts'] == 0] or list(runs)
+    seed = max(clean, key=lambda s: runs[s]['held_out']['fitness'])
     assert (out / 'best.json').read_bytes() == \
         (out / 'gnp_orbit' / f'seed_{seed}' / 'best.json').read_bytes()
 

@@ -9,8 +9,9 @@ hand-written rules) play the same episodes. Writes a results directory of small 
     <arm>/held_out.json                                       fixed arms
     summary.json, summary.md     per arm: mean, std, min, max over seeds; the claims; tests
     curves.png                   per arm, the mean over seeds of each generation's best and mean
-    best_trajectory.png, best_graph.png, best.json, showcase_bag/   the best run (held out)
-                                 of the `showcase` arm (default: the first evolving arm)
+    best_trajectory.png, best_graph.png, best.json, showcase_bag/   the best run (held out,
+                                 no wall contact first) of the `showcase` arm (default: the
+                                 first evolving arm)
 
 The work directories (checkpoints) live under `runs/experiments/<name>`; rerunning the
 command skips finished runs and resumes unfinished ones. No file in the results directory
@@ -30,7 +31,7 @@ from .config import (ConfigError, default_config_path, load_config, merge, read_
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
 from .evolution import evolve, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
-                                 summary_markdown)
+                                 showcase_seed, summary_markdown)
 from .fitness import FitnessConfig, mean_score
 from .run_directory import (history_without_time, load_checkpoint, prepare,
                             RunDirectoryReporter)
@@ -227,8 +228,7 @@ class Experiment:
         fig.savefig(os.path.join(self.results, 'curves.png'), dpi=110)
         plt.close(fig)
         arm = self.config.get('showcase', next(iter(runs)))
-        best = max(runs[arm], key=lambda r: r['held_out']['fitness'])
-        self.showcase(arm, best['seed'])
+        self.showcase(arm, showcase_seed(runs[arm]))
 
     def showcase(self, arm, seed):
         """Copy the best genome and draw and record its first held-out episode."""

@@ -47,6 +47,18 @@ def held_out_stats(scores):
             for key in ('fitness',) + BEHAVIOUR_FIGURES if all(key in s for s in scores)}
 
 
+def showcase_seed(runs):
+    """
+    Return the seed of the run to show: no wall contact on the held-out episodes first.
+
+    Among the runs that never touched a wall the best held-out fitness wins, else the best
+    fitness of all: a fitness bought with wall contacts is not the behaviour to show.
+    """
+    best = max(runs, key=lambda run: (run['held_out']['wall_contacts'] == 0,
+                                      run['held_out']['fitness']))
+    return best['seed']
+
+
 def aggregate(config, runs, fixed):
     """Return the summary: per arm statistics, the tests between arms, the claims."""
     arms = {}
