@@ -2,9 +2,10 @@
 Bad input, fuzzed with hypothesis: each gets a clear error, nothing crashes, nothing corrupts.
 
 Targets: genome documents (text and through ~/load_genome over DDS), cmd_vel values, reset
-poses (core and over DDS), run-time parameter changes followed by resets (over DDS), evolve
-configs, evolve command lines; test_fuzz_inputs.py has the file and number classes. `make
-test` runs a sample; `make fuzz` runs 10,000 or more cases per target (see fuzz_profiles.py).
+poses (core and over DDS), run-time parameter changes of the simulator followed by resets and
+of the controller followed by an episode (over DDS), evolve configs, evolve command lines;
+test_fuzz_inputs.py has the file and number classes. `make test` runs a sample; `make fuzz`
+runs 10,000 or more cases per target (see fuzz_profiles.py).
 """
 
 import copy
@@ -14,7 +15,7 @@ import os
 import time
 
 from fgnp_controller import genome as genomes
-from fgnp_controller.controller_node import ControllerNode
+from fgnp_controller.controller_node import ControllerNode, SETTINGS as CONTROLLER_SETTINGS
 from fgnp_evolver.config import ConfigError, load_config, merge, validate
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import LoadGenome, ResetEpisode
@@ -197,6 +198,8 @@ class Rig:
         self.load = self.node.create_client(LoadGenome, 'controller/load_genome')
         self.reset = self.node.create_client(ResetEpisode, 'sim/reset')
         self.parameters = self.node.create_client(SetParameters, 'sim/set_parameters')
+        self.controller_parameters = self.node.create_client(SetParameters,
+                                                             'controller/set_parameters')
 
     def call(self, client, request):
         deadline = time.monotonic() + 30
@@ -270,14 +273,19 @@ SETTINGS = WORLD_SETTINGS + NODE_SETTINGS
 
 
 @st.composite
-def parameter_changes(draw):
+def parameter_changes(draw, settings=SETTINGS, texts=('.',)):
     # In range (the dangerous ones: a valid world in which no reset can succeed), at the
     # ends, out of range, of another type.
     changes = []
-    for setting in draw(st.lists(st.sampled_from(SETTINGS), min_size=1, max_size=3,
+    for setting in draw(st.lists(st.sampled_from(settings), min_size=1, max_size=3,
                                  unique_by=lambda s: s.name)):
         if setting.choices:
             value = draw(st.sampled_from(setting.choices) | st.text(max_size=8))
+        elif isinstance(setting.default, str):
+            # Paths: the candidates, or any name inside the first (a directory) so that
+            # nothing is written outside it.
+            value = draw(st.sampled_from(texts) | NUMBERS | st.text(max_size=8).map(
+                lambda name: os.path.join(texts[0], name.replace('/', '_'))))
         elif isinstance(setting.default, bool):
             value = draw(st.booleans() | st.integers(-2, 2))
         elif setting.integer:
@@ -296,24 +304,55 @@ def test_parameter_changes_then_resets_leave_the_simulator_serving(rig, changes,
     before = rig.call(rig.reset, ResetEpisode.Request(episode=3, seed=5, max_steps=0))
     assert before.success
     saved = [rig.sim.get_parameter(s.name) for s in SETTINGS if not s.read_only]
-    # Over the parameter service, as `ros2 param set` sends them.
-    rig.call(rig.parameters, SetParameters.Request(
-        parameters=[change.to_parameter_msg() for change in changes]))
-    reply = rig.call(rig.reset, ResetEpisode.Request(episode=4, seed=seed, max_steps=0))
-    assert reply.success or reply.message
-    if again:
-        reply = rig.call(rig.reset, ResetEpisode.Request(episode=4, seed=seed + 1))
+    try:
+        # Over the parameter service, as `ros2 param set` sends them.
+        rig.call(rig.parameters, SetParameters.Request(
+            parameters=[change.to_parameter_msg() for change in changes]))
+        reply = rig.call(rig.reset, ResetEpisode.Request(episode=4, seed=seed, max_steps=0))
         assert reply.success or reply.message
-    # A command steps whichever episode is current: the new one, or the one before it when
-    # every reset was refused (a refused reset leaves the node as it was).
-    start = len(rig.states)
-    msg = Twist()
-    msg.linear.x, msg.angular.z = 0.5, 1.0
-    rig.cmd.publish(msg)
-    deadline = time.monotonic() + 30
-    while not any(s.episode in (3, 4) and s.step >= 1 for s in rig.states[start:]):
-        assert time.monotonic() < deadline, 'no state after the command'
-        rig.executor.spin_once(timeout_sec=0.02)
-    assert all(math.isfinite(v) for s in rig.states[start:]
-               for v in (s.robot.x, s.robot.y, s.ball.x, s.ball.y))
-    assert all(result.successful for result in rig.sim.set_parameters(saved))
+        if again:
+            reply = rig.call(rig.reset, ResetEpisode.Request(episode=4, seed=seed + 1))
+            assert reply.success or reply.message
+        # A command steps whichever episode is current: the new one, or the one before it when
+        # every reset was refused (a refused reset leaves the node as it was).
+        start = len(rig.states)
+        msg = Twist()
+        msg.linear.x, msg.angular.z = 0.5, 1.0
+        rig.cmd.publish(msg)
+        deadline = time.monotonic() + 30
+        while not any(s.episode in (3, 4) and s.step >= 1 for s in rig.states[start:]):
+            assert time.monotonic() < deadline, 'no state after the command'
+            rig.executor.spin_once(timeout_sec=0.02)
+        assert all(math.isfinite(v) for s in rig.states[start:]
+                   for v in (s.robot.x, s.robot.y, s.ball.x, s.ball.y))
+    finally:
+        # Restored even when the case fails, so that one failure does not leak into the
+        # cases after it (hypothesis counted 358 'failures' after the first one).
+        restored = rig.sim.set_parameters(saved)
+    assert all(result.successful for result in restored)
+
+
+@given(st.data())
+def test_controller_parameter_changes_leave_it_serving(rig, tmp_path_factory, data):
+    # Any change, in range or not, then a learning genome plays an episode to its end (the
+    # learned model is saved wherever save_model points, or the node says why it cannot).
+    directory = tmp_path_factory.mktemp('model')
+    texts = (str(directory), str(directory / 'model.json'), '/proc/none/model.json',
+             str(directory / ('x' * 300)), str(directory / 'a\x00b'), '')
+    changes = data.draw(parameter_changes(CONTROLLER_SETTINGS, texts))
+    saved = [rig.controller.get_parameter(s.name) for s in CONTROLLER_SETTINGS
+             if not s.read_only]
+    try:
+        rig.call(rig.controller_parameters, SetParameters.Request(
+            parameters=[change.to_parameter_msg() for change in changes]))
+        assert rig.call(rig.load, LoadGenome.Request(
+            genome_json=json.dumps(EXAMPLE), seed=1, learn=True, epsilon=0.05)).success
+        start = len(rig.states)
+        assert rig.call(rig.reset, ResetEpisode.Request(episode=6, seed=7, max_steps=5)).success
+        deadline = time.monotonic() + 30
+        while not any(s.episode == 6 and s.done for s in rig.states[start:]):
+            assert time.monotonic() < deadline, 'the controller stopped driving'
+            rig.executor.spin_once(timeout_sec=0.02)
+    finally:
+        restored = rig.controller.set_parameters(saved)
+    assert all(result.successful for result in restored)
