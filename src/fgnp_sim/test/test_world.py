@@ -125,8 +125,8 @@ def test_every_world_setting_at_the_edge_of_float_range_plays_an_episode():
             try:
                 world = World(WorldConfig(**overrides))
                 world.reset(seed=1, max_steps=60)
-            except (ValueError, ResetError):
-                continue  # refused with a reason: a clear error
+            except ValueError:
+                continue  # refused with a reason (a ResetError is one): a clear error
             for step in range(60):
                 state, _ = world.step(2.0 * math.sin(step), 20.0 * math.cos(step / 7))
             assert all(math.isfinite(v) for v in state[2:14]), (setting.name, value)
