@@ -27,7 +27,8 @@ setup(
     entry_points={
         'console_scripts': [
             'run = fgnp_controller.controller_node:main',
-            'train_pursuit = fgnp_controller.train_pursuit:main',
+            'train_behaviour = fgnp_controller.train_behaviour:main',
+            'train_pursuit = fgnp_controller.train_behaviour:pursuit_main',
         ],
     },
 )

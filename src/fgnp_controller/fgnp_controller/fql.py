@@ -1,31 +1,40 @@
 """
-Fuzzy Q-learning (Glorennec and Jouffe): the Fuzzy-RL ball-pursuit system.
+Fuzzy Q-learning (Glorennec and Jouffe): the one learner of every Fuzzy-RL node.
 
-The input, `angle_to_ball` (rad), is partitioned by triangular sets peaking at `centers`
-(a strong partition: each set falls to 0 at its neighbours' peaks, so at most two rules fire
-and their degrees sum to 1). Each rule i holds a q-value q[i, a] for every candidate steering
-angle `actions[a]` (rad). For an input x with firing degrees phi_i:
+A model has one or more inputs, each partitioned by triangular sets peaking at its `centers`
+(a strong partition: each set falls to 0 at its neighbours' peaks, so along one input at most
+two sets fire and their degrees sum to 1). A rule is one set of every input; its firing degree
+is the product of its sets' degrees, so at most 2^n rules fire and their degrees sum to 1.
+Each rule i holds a q-value q[i, a] for every candidate action `actions[a]`, a tuple with one
+value per output. For an input x with firing degrees phi_i:
 
-* each rule chooses an action a_i (greedily, or epsilon-greedily when exploring);
-* the output is the firing-weighted mean  sum_i phi_i * actions[a_i];
+* each fired rule chooses an action a_i (greedily, or epsilon-greedily when exploring);
+* an output combined by `mean` is the firing-weighted mean sum_i phi_i * actions[a_i];
+  one combined by `strongest` is the value of the action of the most strongly fired rule
+  (a discrete output, such as a speed level, stays one of its levels);
 * Q(x) = sum_i phi_i q[i, a_i], and V(x') = sum_i phi'_i max_a q[i, a];
-* after the reward r, with delta = r + discount * V(x') - Q(x), each fired rule learns
-  q[i, a_i] += learning_rate * delta * phi_i.
+* after the reward r, with delta = r + discount * V(x') - Q(x) (r - Q(x) when the step ended
+  the episode), each fired rule learns q[i, a_i] += learning_rate * delta * phi_i.
 
-The reward is the ball-pursuit reward of the paper: cos(angle_to_ball) after the step.
+What the inputs and outputs mean, and the reward, belong to a behaviour
+(`fgnp_controller.behaviours`); the model only names them. Version 1 documents (one input,
+`angle_to_ball`, one output, `steering`) are read as such.
 """
 
 from bisect import bisect_right
+import itertools
 import math
 from typing import NamedTuple
 
 import numpy as np
 
 FORMAT = 'fgnp-fuzzy-rl'
-VERSION = 1
-
-
+VERSION = 2
+COMBINES = ('mean', 'strongest')
 MAX_MAGNITUDE = 1e12  # no angle, rate or q-value of a working model comes near this
+MAX_INPUTS = 6  # 2^6 = 64 rules fire at once
+MAX_RULES = 100000
+MAX_ACTIONS = 1000
 
 
 def _finite_float(value):
@@ -37,6 +46,23 @@ def _finite_float(value):
 
 class ModelError(ValueError):
     """A Fuzzy-RL model document that is not valid."""
+
+
+class FuzzyInput(NamedTuple):
+    """One input of a model: the feature it reads and the peaks of its sets."""
+
+    name: str
+    centers: tuple
+
+
+class FuzzyOutput(NamedTuple):
+    """One output of a model: its name and how the fired rules' actions combine."""
+
+    name: str
+    combine: str = 'mean'
+
+
+STEERING = FuzzyOutput('steering', 'mean')  # rad: the pursuit node's one output
 
 
 class Firing(NamedTuple):
@@ -52,24 +78,60 @@ def pursuit_reward(angle_to_ball):
     return math.cos(angle_to_ball)
 
 
-class FuzzyQModel:
-    """A fuzzy Q-learning model over one input; see the module docstring."""
+def _name(value, what):
+    if not isinstance(value, str) or not 0 < len(value) <= 100:
+        raise ModelError(f'{what} must be a name of 1 to 100 characters')
+    return value
 
-    def __init__(self, centers, actions, q=None, learning_rate=0.1, discount=0.9,
-                 training=None):
-        """Build a model; `q` defaults to zeros (rules x actions)."""
-        self.centers = tuple(float(c) for c in centers)
-        self.actions = tuple(float(a) for a in actions)
-        if len(self.centers) < 2 or any(b <= a for a, b in zip(self.centers, self.centers[1:])):
-            raise ModelError('centers must be at least two strictly increasing numbers')
-        if not self.actions:
-            raise ModelError('actions must not be empty')
-        shape = (len(self.centers), len(self.actions))
+
+class FuzzyQModel:
+    """A fuzzy Q-learning model; see the module docstring."""
+
+    def __init__(self, inputs, actions, q=None, learning_rate=0.1, discount=0.9,
+                 training=None, outputs=(STEERING,)):
+        """
+        Build a model; `q` defaults to zeros (rules x actions).
+
+        `inputs`: (name, centers) pairs; `outputs`: (name, combine) pairs; `actions`: one
+        tuple of output values each (a plain number for a model of one output).
+        """
+        self.inputs = tuple(FuzzyInput(_name(name, 'an input name'),
+                                       tuple(float(c) for c in centers))
+                            for name, centers in inputs)
+        self.outputs = tuple(FuzzyOutput(_name(name, 'an output name'), combine)
+                             for name, combine in outputs)
+        if not 1 <= len(self.inputs) <= MAX_INPUTS:
+            raise ModelError(f'a model has 1 to {MAX_INPUTS} inputs, got {len(self.inputs)}')
+        if not self.outputs:
+            raise ModelError('a model has at least one output')
+        for output in self.outputs:
+            if output.combine not in COMBINES:
+                raise ModelError(f"output '{output.name}' combines by one of "
+                                 f"{', '.join(COMBINES)}, got {output.combine!r}")
+        for fuzzy_input in self.inputs:
+            centers = fuzzy_input.centers
+            if len(centers) < 2 or any(b <= a for a, b in zip(centers, centers[1:])):
+                raise ModelError(f"input '{fuzzy_input.name}': centers must be at least two "
+                                 'strictly increasing numbers')
+        width = len(self.outputs)
+        self.actions = tuple(
+            (float(a),) if width == 1 and not isinstance(a, (list, tuple)) else
+            tuple(float(v) for v in a) for a in actions)
+        if not 0 < len(self.actions) <= MAX_ACTIONS:
+            raise ModelError(f'actions must be 1 to {MAX_ACTIONS} tuples')
+        if any(len(a) != width for a in self.actions):
+            raise ModelError(f'every action holds {width} value(s), one per output')
+        self.shape = tuple(len(i.centers) for i in self.inputs)
+        rules = math.prod(self.shape)
+        if rules > MAX_RULES:
+            raise ModelError(f'a model has at most {MAX_RULES} rules, got {rules}')
+        shape = (rules, len(self.actions))
         self.q = np.zeros(shape) if q is None else np.array(q, dtype=float)
         if self.q.shape != shape:
             raise ModelError(f'q must have {shape[0]} rows of {shape[1]} values, '
                              f'got shape {self.q.shape}')
-        values = (*self.centers, *self.actions, learning_rate, discount)
+        values = (*(c for i in self.inputs for c in i.centers),
+                  *(v for a in self.actions for v in a), learning_rate, discount)
         if not all(math.isfinite(v) for v in values) or not np.all(np.isfinite(self.q)):
             raise ModelError('every number of a Fuzzy-RL model must be finite')
         if not (0.0 <= learning_rate <= 1.0 and 0.0 <= discount <= 1.0):
@@ -79,63 +141,101 @@ class FuzzyQModel:
         self.discount = float(discount)
         self.training = dict(training or {})
         self.skipped_updates = 0  # updates refused because they left the finite range
-        self._refresh_greedy()
-
-    def _refresh_greedy(self):
+        self._strides = tuple(math.prod(self.shape[k + 1:]) for k in range(len(self.shape)))
+        self._corners = tuple(itertools.product((0, 1), repeat=len(self.shape)))
+        # Per output: its value in every action, and whether the strongest rule decides.
+        self._columns = tuple((tuple(a[k] for a in self.actions), o.combine == 'strongest')
+                              for k, o in enumerate(self.outputs))
         best = np.argmax(self.q, axis=1)
         self._greedy_action = best.tolist()
-        self._greedy_angle = [self.actions[a] for a in self._greedy_action]
-        self._best_value = self.q[np.arange(len(self.centers)), best].tolist()
+        self._best_value = self.q[np.arange(rules), best].tolist()
+
+    @property
+    def names(self):
+        """Return (input names, output names)."""
+        return tuple(i.name for i in self.inputs), tuple(o.name for o in self.outputs)
+
+    def _refresh(self, rules):
+        q = self.q
+        for rule in rules:
+            best = int(np.argmax(q[rule]))
+            self._greedy_action[rule] = best
+            self._best_value[rule] = float(q[rule, best])
 
     # -- inference -------------------------------------------------------------------------
 
     def fire(self, x):
-        """Return the (first rule, degree of it, degree of the next) that x fires."""
-        centers = self.centers
-        if x <= centers[0]:
-            return 0, 1.0, 0.0
-        if x >= centers[-1]:
-            return len(centers) - 2, 0.0, 1.0
-        i = bisect_right(centers, x) - 1
-        upper = (x - centers[i]) / (centers[i + 1] - centers[i])
-        return i, 1.0 - upper, upper
+        """Return (rules, degrees) that the input values `x` (one per input) fire."""
+        parts = []
+        for fuzzy_input, value in zip(self.inputs, x):
+            centers = fuzzy_input.centers
+            if value <= centers[0]:
+                parts.append((0, 1.0, 0.0))
+            elif value >= centers[-1]:
+                parts.append((len(centers) - 2, 0.0, 1.0))
+            else:
+                i = bisect_right(centers, value) - 1
+                upper = (value - centers[i]) / (centers[i + 1] - centers[i])
+                parts.append((i, 1.0 - upper, upper))
+        if len(parts) == 1:
+            i, low, high = parts[0]
+            return (i, i + 1), (low, high)
+        rules, degrees = [], []
+        for corner in self._corners:
+            rule, degree = 0, 1.0
+            for (i, low, high), bit, stride in zip(parts, corner, self._strides):
+                rule += (i + bit) * stride
+                degree *= high if bit else low
+            rules.append(rule)
+            degrees.append(degree)
+        return tuple(rules), tuple(degrees)
+
+    def _combine(self, degrees, chosen):
+        outputs = []
+        for values, strongest in self._columns:
+            if strongest:
+                outputs.append(values[chosen[degrees.index(max(degrees))]])
+            else:
+                outputs.append(sum(d * values[a] for d, a in zip(degrees, chosen)))
+        return tuple(outputs)
 
     def greedy(self, x):
-        """Return the greedy steering angle (rad) for input x (rad)."""
-        i, low, high = self.fire(x)
-        angles = self._greedy_angle
-        return low * angles[i] + high * angles[i + 1]
+        """Return the greedy outputs (a tuple) for the input values `x`."""
+        rules, degrees = self.fire(x)
+        best = self._greedy_action
+        return self._combine(degrees, [best[r] for r in rules])
 
     def explore(self, x, rng, epsilon):
-        """Return (steering angle, Firing): each rule explores with probability epsilon."""
-        i, low, high = self.fire(x)
+        """Return (outputs, Firing): each fired rule explores with probability epsilon."""
+        rules, degrees = self.fire(x)
         chosen = []
-        for rule in (i, i + 1):
+        for rule in rules:
             if epsilon > 0.0 and rng.random() < epsilon:
                 chosen.append(int(rng.integers(len(self.actions))))
             else:
                 chosen.append(self._greedy_action[rule])
-        steering = low * self.actions[chosen[0]] + high * self.actions[chosen[1]]
-        return steering, Firing((i, i + 1), (low, high), tuple(chosen))
+        return self._combine(degrees, chosen), Firing(rules, degrees, tuple(chosen))
 
     def value(self, x):
         """Return V(x) = sum_i phi_i max_a q[i, a]."""
-        i, low, high = self.fire(x)
-        return low * self._best_value[i] + high * self._best_value[i + 1]
+        rules, degrees = self.fire(x)
+        best = self._best_value
+        return sum(d * best[r] for r, d in zip(rules, degrees))
 
     # -- learning --------------------------------------------------------------------------
 
-    def update(self, firing, next_x, reward=None):
+    def update(self, firing, next_x, reward, terminal=False):
         """
-        Learn from one step: `firing` from `explore`, `next_x` the input that followed.
+        Learn from one step: `firing` from `explore`, `next_x` the input values that followed.
 
-        The reward defaults to the pursuit reward cos(next_x). Returns the TD error.
+        `terminal`: the step ended the episode (no value follows). Returns the TD error.
         """
-        if reward is None:
-            reward = pursuit_reward(next_x)
         q = self.q
         predicted = sum(d * q[r, a] for r, d, a in zip(*firing))
-        delta = reward + self.discount * self.value(next_x) - predicted
+        if terminal:
+            delta = reward - predicted
+        else:
+            delta = reward + self.discount * self.value(next_x) - predicted
         changes = [(rule, action, q[rule, action] + self.learning_rate * delta * degree)
                    for rule, degree, action in zip(*firing)]
         if not all(_finite_float(value) for _, _, value in changes):
@@ -145,36 +245,59 @@ class FuzzyQModel:
             return float(delta)
         for rule, action, value in changes:
             q[rule, action] = value
-        self._refresh_greedy()
+        self._refresh(firing.rules)
         return float(delta)
 
     # -- documents -------------------------------------------------------------------------
 
     def to_dict(self):
-        """Return the model as a JSON-ready dict (angles in rad)."""
+        """Return the model as a JSON-ready dict."""
         return {
-            'format': FORMAT, 'version': VERSION, 'input': 'angle_to_ball',
-            'centers': list(self.centers), 'actions': list(self.actions),
+            'format': FORMAT, 'version': VERSION,
+            'inputs': [{'name': i.name, 'centers': list(i.centers)} for i in self.inputs],
+            'outputs': [{'name': o.name, 'combine': o.combine} for o in self.outputs],
+            'actions': [list(a) for a in self.actions],
             'q': self.q.tolist(), 'learning_rate': self.learning_rate,
             'discount': self.discount, 'training': self.training,
         }
 
     @classmethod
     def from_dict(cls, document):
-        """Build a model from a dict, or raise ModelError naming what is wrong."""
+        """Build a model from a dict (version 1 or 2), or raise ModelError naming the fault."""
         if not isinstance(document, dict):
             raise ModelError('a Fuzzy-RL model must be a JSON object')
-        if document.get('format') != FORMAT or document.get('version') != VERSION:
-            raise ModelError(f"a Fuzzy-RL model needs format '{FORMAT}' and version {VERSION}")
-        for key in ('centers', 'actions', 'q'):
-            if not isinstance(document.get(key), list):
-                raise ModelError(f"'{key}' must be a list")
-        numbers = [document.get('learning_rate', 0.1), document.get('discount', 0.9),
-                   *document['centers'], *document['actions']]
-        rows = document['q']
-        if not all(isinstance(row, list) for row in rows):
+        version = document.get('version')
+        if document.get('format') != FORMAT or version not in (1, VERSION) or \
+                isinstance(version, bool):
+            raise ModelError(f"a Fuzzy-RL model needs format '{FORMAT}' and version 1 or "
+                             f'{VERSION}')
+        if version == 1:
+            # One input, angle_to_ball (rad); the actions are steering angles (rad).
+            for key in ('centers', 'actions'):
+                if not isinstance(document.get(key), list):
+                    raise ModelError(f"'{key}' must be a list")
+            inputs = [{'name': 'angle_to_ball', 'centers': document['centers']}]
+            outputs = [{'name': STEERING.name, 'combine': STEERING.combine}]
+            actions = [[a] for a in document['actions']]
+        else:
+            inputs, outputs, actions = (document.get(k) for k in ('inputs', 'outputs',
+                                                                  'actions'))
+            for key, value in (('inputs', inputs), ('outputs', outputs), ('actions', actions)):
+                if not isinstance(value, list):
+                    raise ModelError(f"'{key}' must be a list")
+            if not all(isinstance(i, dict) and isinstance(i.get('centers'), list)
+                       for i in inputs):
+                raise ModelError("every input is {'name': ..., 'centers': [numbers]}")
+            if not all(isinstance(o, dict) for o in outputs):
+                raise ModelError("every output is {'name': ..., 'combine': ...}")
+            if not all(isinstance(a, list) for a in actions):
+                raise ModelError("'actions' must be a list of lists of numbers")
+        rows = document.get('q')
+        if not isinstance(rows, list) or not all(isinstance(row, list) for row in rows):
             raise ModelError("'q' must be a list of lists of numbers")
-        numbers += [v for row in rows for v in row]
+        numbers = [document.get('learning_rate', 0.1), document.get('discount', 0.9),
+                   *(c for i in inputs for c in i['centers']),
+                   *(v for a in actions for v in a), *(v for row in rows for v in row)]
         if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in numbers):
             raise ModelError('a Fuzzy-RL model holds numbers only')
         # An integer too large for a float would raise OverflowError deep in numpy.
@@ -182,16 +305,18 @@ class FuzzyQModel:
             raise ModelError('every number of a Fuzzy-RL model must be finite and within '
                              f'+-{MAX_MAGNITUDE:g}')
         try:
-            return cls(document['centers'], document['actions'], rows,
+            return cls([(i.get('name'), i['centers']) for i in inputs], actions, rows,
                        document.get('learning_rate', 0.1), document.get('discount', 0.9),
-                       document.get('training'))
+                       document.get('training'),
+                       [(o.get('name'), o.get('combine', 'mean')) for o in outputs])
         except (TypeError, ValueError, OverflowError) as error:
             raise ModelError(str(error)) from None
 
     def copy(self):
         """Return an independent model with the same values (online learning changes one)."""
-        return FuzzyQModel(self.centers, self.actions, self.q.copy(), self.learning_rate,
-                           self.discount, self.training)
+        return FuzzyQModel([tuple(i) for i in self.inputs], self.actions, self.q.copy(),
+                           self.learning_rate, self.discount, self.training,
+                           [tuple(o) for o in self.outputs])
 
     def save(self, path):
         """Write the model as JSON."""

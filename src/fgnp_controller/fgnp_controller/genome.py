@@ -14,6 +14,8 @@ speed_levels        S1..S4 (m/s); the initial level is S1
 speed_thresholds    Db1..Db3 (m) of the speed rule
 steering_gain       1/s: turn rate (rad/s) = steering angle (rad) x gain
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
+behaviour_models    optional: learned node type -> installed model name or embedded model;
+                    a type not named uses its shipped model `<type>_default`
 provenance          where it came from: seed, generation, fitness, config, ...
 ==================  ======================================================================
 
@@ -40,6 +42,7 @@ FORMAT = 'fgnp-genome'
 VERSION = 1
 SCHEMA_PATH = os.path.join(os.path.dirname(__file__), 'schema', 'genome.schema.json')
 DEFAULT_MODEL = 'pursuit_default'
+PURSUIT_TYPE = 'fuzzy_rl'  # the node type of the paper's Fuzzy-RL pursuit system
 
 # The paper's settings (Algorithm 1 and Fig. 3), converted to SI here.
 PAPER_SPEED_LEVELS = (0.5, 1.0, 1.5, 2.0)  # m/s, S1..S4
@@ -152,10 +155,7 @@ def validate(document):
                           f'{len(levels) - 1} thresholds, got {len(thresholds)}')
     if any(b <= a for a, b in zip(thresholds, thresholds[1:])):
         raise GenomeError('$.speed_thresholds', 'thresholds must increase')
-    try:
-        resolve_model(document)
-    except (ModelError, JsonError) as error:
-        raise GenomeError('$.fuzzy_rl.model', str(error)) from None
+    resolve_models(document)
     return document
 
 
@@ -252,12 +252,73 @@ def installed_model(name):
     return FuzzyQModel.load(path)
 
 
+def _model(reference):
+    if isinstance(reference, str):
+        return installed_model(reference)
+    return FuzzyQModel.from_dict(reference)
+
+
 def resolve_model(document):
-    """Return the FuzzyQModel a genome names or embeds (shared; copy before learning)."""
-    model = document['fuzzy_rl']['model']
-    if isinstance(model, str):
-        return installed_model(model)
-    return FuzzyQModel.from_dict(model)
+    """Return the Fuzzy-RL pursuit model a genome names or embeds (shared; copy to learn)."""
+    return _model(document['fuzzy_rl']['model'])
+
+
+def learned_types(document):
+    """Return the learned node types of a genome's nodes other than fuzzy_rl, in order."""
+    types = []
+    for node in document['nodes']:
+        kind = node['type']
+        if kind not in types and kind != PURSUIT_TYPE and kind != node_types.START and \
+                getattr(node_types.node_class(kind), 'behaviour', None) is not None:
+            types.append(kind)
+    return types
+
+
+def _check_fits(model, behaviour):
+    inputs, outputs = model.names
+    want = tuple(name for name, _ in behaviour.inputs), tuple(o.name for o in behaviour.outputs)
+    if (inputs, outputs) != want:
+        raise ModelError(f"a {behaviour.name} model reads {', '.join(want[0])} and gives "
+                         f"{', '.join(want[1])}; this one reads {', '.join(inputs)} and gives "
+                         f"{', '.join(outputs)}")
+
+
+def resolve_models(document):
+    """
+    Return {learned node type: FuzzyQModel} of a validated genome (shared; copy to learn).
+
+    `fuzzy_rl` is always there (the genome's `fuzzy_rl` model); every other learned type
+    its nodes use, from `behaviour_models` or its shipped model. Raises GenomeError.
+    """
+    from .behaviours import PURSUIT
+    try:
+        pursuit = resolve_model(document)
+        _check_fits(pursuit, PURSUIT)
+    except (ModelError, JsonError) as error:
+        raise GenomeError('$.fuzzy_rl.model', str(error)) from None
+    models = {PURSUIT_TYPE: pursuit}
+    named = document.get('behaviour_models', {})
+    for kind in sorted(set(named) - set(learned_types(document))):
+        if getattr(_node_class_or_none(kind), 'behaviour', None) is None or \
+                kind == PURSUIT_TYPE:
+            raise GenomeError(f'$.behaviour_models.{kind}',
+                              f"'{kind}' is not a learned node type other than fuzzy_rl")
+    for kind in learned_types(document):
+        behaviour = node_types.node_class(kind).behaviour
+        try:
+            model = _model(named.get(kind, behaviour.default_model))
+            _check_fits(model, behaviour)
+        except (ModelError, JsonError) as error:
+            raise GenomeError(f'$.behaviour_models.{kind}', str(error)) from None
+        models[kind] = model
+    return models
+
+
+def _node_class_or_none(kind):
+    try:
+        return node_types.node_class(kind)
+    except node_types.UnknownNodeType:
+        return None
 
 
 # -- making genomes ---------------------------------------------------------------------------

@@ -21,7 +21,7 @@ node active at each step (for a guard event, the judgement node where the chain 
 import numpy as np
 
 from . import nodes as node_types
-from .genome import resolve_model
+from .genome import PURSUIT_TYPE, resolve_models
 
 START_KIND, JUDGEMENT_KIND, PROCESSING_KIND = range(3)
 SAMPLE, MAX = 'sample', 'max'
@@ -38,7 +38,8 @@ class Program:
 
         `learn` and `epsilon`: the Fuzzy-RL nodes explore and learn online (test mode);
         otherwise they act greedily and never change (evolution). `model` overrides the
-        genome's Fuzzy-RL model; a learning program always works on its own copy.
+        genome's Fuzzy-RL pursuit model; a learning program always works on its own copies
+        (`models`, by learned node type; `model` is the pursuit one).
         """
         if branch_mode not in (SAMPLE, MAX):
             raise ValueError(f"branch_mode must be '{SAMPLE}' or '{MAX}'")
@@ -48,15 +49,18 @@ class Program:
         self.max_angular_speed = float(max_angular_speed)
         self.steering_gain = float(genome['steering_gain'])
         self.record_trace = record_trace
-        fuzzy_rl = model if model is not None else resolve_model(genome)
+        models = resolve_models(genome)
+        if model is not None:
+            models[PURSUIT_TYPE] = model
         if learn:
-            fuzzy_rl = fuzzy_rl.copy()
-        self.model = fuzzy_rl
+            models = {kind: m.copy() for kind, m in models.items()}
+        self.models = models
+        self.model = fuzzy_rl = models[PURSUIT_TYPE]
         sets = {name: tuple(tuple(s['points']) for s in type_sets)
                 for name, type_sets in genome['judgement_sets'].items()}
         self.context = node_types.NodeContext(
             tuple(genome['speed_levels']), tuple(genome['speed_thresholds']), sets,
-            fuzzy_rl, bool(learn), float(epsilon), self.steering_gain, {})
+            fuzzy_rl, bool(learn), float(epsilon), self.steering_gain, {}, models)
         nodes = genome['nodes']
         self.ids = [node['id'] for node in nodes]
         self.types = [node['type'] for node in nodes]

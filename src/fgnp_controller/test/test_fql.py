@@ -1,9 +1,8 @@
-"""Fuzzy Q-learning: inference, the update on a hand-computed example, training learns."""
+"""Fuzzy Q-learning: inference, the update on a hand-computed example, documents."""
 
 import math
 
 from fgnp_controller.fql import Firing, FuzzyQModel, ModelError
-from fgnp_controller.train_pursuit import mean_abs_angle, train
 import numpy as np
 import pytest
 
@@ -11,30 +10,67 @@ import pytest
 def small_model():
     # Three rules at -1, 0, 1 rad; two actions -0.5 and +0.5 rad.
     q = [[0.0, 1.0], [2.0, 0.0], [0.0, 3.0]]
-    return FuzzyQModel([-1.0, 0.0, 1.0], [-0.5, 0.5], q, learning_rate=0.5, discount=0.9)
+    return FuzzyQModel([('angle_to_ball', [-1.0, 0.0, 1.0])], [-0.5, 0.5], q,
+                       learning_rate=0.5, discount=0.9)
 
 
 def test_firing_is_a_strong_partition():
     model = small_model()
-    assert model.fire(-0.25) == (0, 0.25, 0.75)
-    assert model.fire(0.5) == (1, 0.5, 0.5)
-    assert model.fire(-3.0) == (0, 1.0, 0.0)
-    assert model.fire(3.0) == (1, 0.0, 1.0)
+    assert model.fire((-0.25,)) == ((0, 1), (0.25, 0.75))
+    assert model.fire((0.5,)) == ((1, 2), (0.5, 0.5))
+    assert model.fire((-3.0,)) == ((0, 1), (1.0, 0.0))
+    assert model.fire((3.0,)) == ((1, 2), (0.0, 1.0))
 
 
 def test_greedy_output_is_the_firing_weighted_mean_of_the_best_actions():
     model = small_model()
     # x = 0.5 fires rule 1 (best -0.5) and rule 2 (best +0.5) by 0.5 each.
-    assert model.greedy(0.5) == pytest.approx(0.0)
+    assert model.greedy((0.5,)) == pytest.approx((0.0,))
     # x = -0.25 fires rule 0 (best +0.5) by 0.25 and rule 1 (best -0.5) by 0.75.
-    assert model.greedy(-0.25) == pytest.approx(0.25 * 0.5 + 0.75 * -0.5)
+    assert model.greedy((-0.25,)) == pytest.approx((0.25 * 0.5 + 0.75 * -0.5,))
 
 
 def test_explore_with_epsilon_zero_is_greedy():
     model = small_model()
-    steering, firing = model.explore(-0.25, np.random.default_rng(0), 0.0)
-    assert steering == model.greedy(-0.25)
+    outputs, firing = model.explore((-0.25,), np.random.default_rng(0), 0.0)
+    assert outputs == model.greedy((-0.25,))
     assert firing == Firing((0, 1), (0.25, 0.75), (1, 0))
+
+
+def two_input_model():
+    # Inputs a (sets at 0, 1) and b (sets at 0, 1, 2): six rules, row-major (a, b).
+    # Outputs: a speed decided by the strongest rule, a turn rate averaged.
+    actions = [(0.5, -1.0), (1.0, 1.0)]
+    q = np.zeros((6, 2))
+    q[[1, 4], 1] = 1.0  # rules (a0, b1) and (a1, b1) prefer action 1
+    return FuzzyQModel([('a', [0.0, 1.0]), ('b', [0.0, 1.0, 2.0])], actions, q,
+                       outputs=[('speed', 'strongest'), ('turn_rate', 'mean')])
+
+
+def test_several_inputs_fire_the_product_of_their_sets():
+    model = two_input_model()
+    rules, degrees = model.fire((0.25, 0.5))
+    # a: set 0 by 0.75, set 1 by 0.25; b: set 0 by 0.5, set 1 by 0.5.
+    assert rules == (0, 1, 3, 4)
+    assert degrees == pytest.approx((0.375, 0.375, 0.125, 0.125))
+    assert sum(degrees) == pytest.approx(1.0)
+
+
+def test_a_strongest_output_is_the_strongest_rules_action_and_a_mean_output_is_averaged():
+    model = two_input_model()
+    # At (0.25, 0.75) rule (a0, b1) fires most (0.75 x 0.75) and prefers action 1;
+    # rules (a0, b1) and (a1, b1) choose action 1 (turn +1), the others action 0 (turn -1).
+    speed, turn = model.greedy((0.25, 0.75))
+    assert speed == 1.0
+    assert turn == pytest.approx(0.75 * 0.25 * -1 + 0.75 * 0.75 + 0.25 * 0.25 * -1 +
+                                 0.25 * 0.75)
+
+
+def test_a_terminal_update_takes_no_value_of_what_follows():
+    model = small_model()
+    firing = Firing((0, 1), (0.25, 0.75), (1, 0))
+    delta = model.update(firing, (0.5,), 1.0, terminal=True)
+    assert delta == pytest.approx(1.0 - 1.75)
 
 
 def test_update_on_a_hand_computed_example():
@@ -45,7 +81,7 @@ def test_update_on_a_hand_computed_example():
     # r = cos(0.5); delta = r + 0.9 * 2.5 - 1.75
     reward = math.cos(0.5)
     delta = reward + 0.9 * 2.5 - 1.75
-    assert model.update(firing, 0.5) == pytest.approx(delta)
+    assert model.update(firing, (0.5,), reward) == pytest.approx(delta)
     assert model.q[0, 1] == pytest.approx(1.0 + 0.5 * delta * 0.25)
     assert model.q[1, 0] == pytest.approx(2.0 + 0.5 * delta * 0.75)
     untouched = np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 3.0]])
@@ -55,10 +91,10 @@ def test_update_on_a_hand_computed_example():
 
 
 def test_learning_that_would_leave_the_finite_range_is_skipped():
-    model = FuzzyQModel([-1.0, 1.0], [0.0], [[1e11], [1e11]], learning_rate=1.0,
+    model = FuzzyQModel([('x', [-1.0, 1.0])], [0.0], [[1e11], [1e11]], learning_rate=1.0,
                         discount=1.0)
     for _ in range(20):
-        model.update(Firing((0, 1), (0.5, 0.5), (0, 0)), 0.0, reward=1e11)
+        model.update(Firing((0, 1), (0.5, 0.5), (0, 0)), (0.0,), 1e11)
     assert np.all(np.isfinite(model.q)) and np.all(np.abs(model.q) <= 1e12)
     assert model.skipped_updates > 0
     FuzzyQModel.from_dict(model.to_dict())  # what it saves loads again
@@ -71,7 +107,7 @@ def test_round_trip_and_copy(tmp_path):
     again = FuzzyQModel.load(tmp_path / 'm.json')
     assert again.to_dict() == model.to_dict()
     twin = model.copy()
-    twin.update(Firing((0, 1), (0.5, 0.5), (0, 0)), 0.0)
+    twin.update(Firing((0, 1), (0.5, 0.5), (0, 0)), (0.0,), 1.0)
     assert not np.array_equal(twin.q, model.q)
 
 
@@ -98,41 +134,33 @@ def test_bad_models_are_refused(document, words):
         FuzzyQModel.from_dict(document)
 
 
-@pytest.fixture(scope='module')
-def shipped_settings_model():
-    # The shipped model's recipe (models/pursuit_default.json), trained afresh.
-    return train(episodes=1000, steps=300, seed=0)
+def test_a_version_1_document_reads_as_one_angle_input_and_a_steering_output():
+    document = {'format': 'fgnp-fuzzy-rl', 'version': 1, 'input': 'angle_to_ball',
+                'centers': [-1.0, 0.0, 1.0], 'actions': [-0.5, 0.5],
+                'q': [[0.0, 1.0], [2.0, 0.0], [0.0, 3.0]], 'learning_rate': 0.5,
+                'discount': 0.9}
+    model = FuzzyQModel.from_dict(document)
+    assert model.names == (('angle_to_ball',), ('steering',))
+    assert model.greedy((-0.25,)) == small_model().greedy((-0.25,))
+    assert model.to_dict()['version'] == 2
 
 
-@pytest.mark.parametrize('speed', [0.5, 1.0, 1.5, 2.0])
-def test_training_learns_to_face_the_ball_at_every_speed_level(shipped_settings_model, speed):
-    untrained = FuzzyQModel(shipped_settings_model.centers, shipped_settings_model.actions)
-    held_out = range(10**6, 10**6 + 10)
-    before = mean_abs_angle(untrained, held_out, speed=speed)
-    after = mean_abs_angle(shipped_settings_model, held_out, speed=speed)
-    assert before > math.radians(85)  # untrained: all q equal, it spins at -90 degrees
-    # Above S1 even an ideal pursuit law (steer = angle to the ball) averages 55 to 75
-    # degrees here: within its grip the robot cannot turn tightly enough to keep facing a
-    # ball it has just hit, so it circles it. The bar is clearly better than untrained.
-    assert after < before - math.radians(10)
-    if speed == 0.5:
-        assert after < math.radians(25)
-
-
-def test_greedy_steering_with_the_ball_dead_ahead_is_straight(shipped_settings_model):
-    assert abs(shipped_settings_model.greedy(0.0)) <= math.radians(5)
-    # and it turns towards a ball on either side
-    assert shipped_settings_model.greedy(math.radians(60)) > 0.0
-    assert shipped_settings_model.greedy(math.radians(-60)) < 0.0
-
-
-def test_the_training_settings_are_recorded(shipped_settings_model):
-    training = shipped_settings_model.training
-    assert training['speeds'] == [0.5, 1.0, 1.5, 2.0] and training['seed'] == 0
-    assert training['episodes'] == 1000 and training['hold'] == 6
-
-
-def test_training_is_seeded():
-    first = train(episodes=5, steps=50, seed=3)
-    assert np.array_equal(first.q, train(episodes=5, steps=50, seed=3).q)
-    assert not np.array_equal(first.q, train(episodes=5, steps=50, seed=4).q)
+@pytest.mark.parametrize('document, words', [
+    ({'format': 'fgnp-fuzzy-rl', 'version': 2, 'inputs': [{'name': 'x', 'centers': [0, 1]}],
+      'outputs': [{'name': 'y', 'combine': 'median'}], 'actions': [[0]], 'q': [[0], [0]]},
+     'combines'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 2, 'inputs': [{'name': 'x', 'centers': [0, 1]}],
+      'outputs': [{'name': 'y'}], 'actions': [[0, 1]], 'q': [[0], [0]]}, 'one per output'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 2,
+      'inputs': [{'name': f'x{k}', 'centers': list(range(10))} for k in range(6)],
+      'outputs': [{'name': 'y'}], 'actions': [[0]], 'q': []}, 'at most'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 2, 'inputs': [], 'outputs': [{'name': 'y'}],
+      'actions': [[0]], 'q': []}, '1 to'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': 2, 'inputs': [{'name': 'x'}],
+      'outputs': [{'name': 'y'}], 'actions': [[0]], 'q': []}, 'centers'),
+    ({'format': 'fgnp-fuzzy-rl', 'version': True, 'centers': [0, 1], 'actions': [0],
+      'q': [[0], [0]]}, 'version'),
+])
+def test_bad_version_2_models_are_refused(document, words):
+    with pytest.raises(ModelError, match=words):
+        FuzzyQModel.from_dict(document)

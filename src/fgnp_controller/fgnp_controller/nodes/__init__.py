@@ -47,6 +47,7 @@ class NodeContext(NamedTuple):
     epsilon: float  # exploration rate of learning nodes
     steering_gain: float = 10.0  # 1/s: turn rate (rad/s) = steering angle (rad) x gain
     shared: dict = None  # state the nodes of one individual share, by name (None: none)
+    models: dict = None  # learned node type -> its FuzzyQModel (fuzzy_rl: the pursuit model)
 
 
 class JudgementNode:
@@ -110,9 +111,9 @@ class ProcessingNode:
 
 
 def _builtin_types():
-    from . import judgement, network, processing
+    from . import judgement, learned, network, processing
     types = {}
-    for module in (judgement, processing, network):
+    for module in (judgement, processing, learned, network):
         for cls in module.TYPES:
             types[cls.type_name] = cls
     return types

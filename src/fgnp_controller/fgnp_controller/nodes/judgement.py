@@ -1,4 +1,4 @@
-"""Built-in judgement node types: the ball's angle and distance (fuzzy), the nearest wall."""
+"""Built-in judgement node types: fuzzy judgements of the ball and the wall, the nearest wall."""
 
 from fgnp_sim.observation import WALL_NAMES
 
@@ -68,6 +68,20 @@ class BallDistance(FuzzyJudgement):
                     ('far', (0.20, 0.50, 0.50)))
 
 
+class WallDistance(FuzzyJudgement):
+    """
+    Judge `distance_to_wall` (m), to the nearest wall: near, middle, far (not the paper's).
+
+    Near is within 18 cm (fading out at 19 cm), before the 15 cm band Algorithm 1 punishes:
+    with escape_wall it lets the GNP leave the band before it costs; far is clear of it.
+    """
+
+    type_name = 'wall_distance'
+    quantity = 'distance_to_wall'
+    default_sets = (('near', (0.18, 0.18, 0.19)), ('middle', (0.18, 0.19, 0.25)),
+                    ('far', (0.19, 0.25, 0.25)))
+
+
 class NearestWall(JudgementNode):
     """Judge which wall is nearest: four branches, N, E, S, W."""
 
@@ -83,4 +97,4 @@ class NearestWall(JudgementNode):
         return observation.nearest_wall
 
 
-TYPES = (BallAngle, BallDistance, NearestWall)
+TYPES = (BallAngle, BallDistance, WallDistance, NearestWall)

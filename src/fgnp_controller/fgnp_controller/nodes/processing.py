@@ -1,9 +1,10 @@
 """
 Built-in processing node types.
 
-Six from the paper (the four wall-avoidance action generators, the speed rule and the
-pre-trained Fuzzy-RL pursuit system), three simple steering actions for the ablation
-"GNP without the Fuzzy-RL node", and the orbit of the shadowing variant (not the paper's).
+Five of the paper's six (the four wall-avoidance action generators and the speed rule; the
+pre-trained Fuzzy-RL pursuit system is in `learned`, with the other Fuzzy-RL nodes), three
+simple steering actions for the ablation "GNP without the Fuzzy-RL node", and the orbit of
+the shadowing variant (a hand-written behaviour, not the paper's).
 """
 
 import math
@@ -104,46 +105,6 @@ class Speed(ProcessingNode):
         return self._changes[len(self.thresholds)]
 
 
-class FuzzyRL(ProcessingNode):
-    """
-    The pre-trained Fuzzy-RL ball-pursuit system: angle_to_ball in, steering angle out.
-
-    Greedy and frozen during evolution; epsilon-greedy and learning online (reward
-    cos(angle_to_ball)) when the individual learns. Every instance in an individual shares
-    the individual's one model.
-    """
-
-    type_name = 'fuzzy_rl'
-    learns = True
-
-    def __init__(self, params, context):
-        """Bind the shared model."""
-        super().__init__(params, context)
-        self.model = context.fuzzy_rl
-        self.rng = None
-        self.pending = None
-
-    def reset(self, rng):
-        """Keep the episode's generator for exploration."""
-        self.rng = rng
-        self.pending = None
-
-    def act(self, observation):
-        """Steer by the model: greedily, or epsilon-greedily when learning."""
-        context = self.context
-        if context.learn:
-            steering, self.pending = self.model.explore(
-                observation.angle_to_ball, self.rng, context.epsilon)
-            return CommandChange(steering=steering)
-        return CommandChange(steering=self.model.greedy(observation.angle_to_ball))
-
-    def learn(self, observation):
-        """Update the model from the step that followed the last action."""
-        if self.pending is not None:
-            self.model.update(self.pending, observation.angle_to_ball)
-            self.pending = None
-
-
 class Steer(ProcessingNode):
     """A simple steering action: set the steering angle to `angle` (rad)."""
 
@@ -189,7 +150,7 @@ class OrbitBall(ProcessingNode):
     `shadowing.Shadowing`, the behaviour of arm (d) as a pre-built system the GNP can call,
     as it calls the Fuzzy-RL node: it sets the speed (S4, S3, then S1 within 0.4 m of the
     ball; 0 while it stops or turns on the spot) and the steering. A node type of the orbit
-    variant (config/evolve_orbit.yaml), not one of the paper's. Every instance in an
+    variant (config/evolve.yaml, the main job), not one of the paper's. Every instance in an
     individual shares one orbit (its direction).
     """
 
@@ -213,5 +174,5 @@ class OrbitBall(ProcessingNode):
         return CommandChange(speed=speed, steering=turn / self.gain)
 
 
-PAPER_TYPES = (AvoidNorth, AvoidEast, AvoidSouth, AvoidWest, Speed, FuzzyRL)
+PAPER_TYPES = (AvoidNorth, AvoidEast, AvoidSouth, AvoidWest, Speed)  # and learned.FuzzyRL
 TYPES = PAPER_TYPES + (TurnLeft, TurnRight, GoStraight, OrbitBall)

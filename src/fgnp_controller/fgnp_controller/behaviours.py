@@ -1,0 +1,383 @@
+"""
+The learned behaviours: what each Fuzzy-RL node sees, does and is rewarded for.
+
+A `Behaviour` is everything of a Fuzzy-RL node but the learner (`fql.FuzzyQModel`, the same
+for all): the features it reads from an `Observation`, its default fuzzy partition, its action
+set, how an action becomes a command, its reward, and the episodes it is trained on (start
+poses, field, settings). `train_behaviour` trains any of them; a processing node type
+(`nodes.learned`) runs any of them, greedy and frozen in evolution, epsilon-greedy and
+learning online from the same reward in test mode.
+
+Every reward is a function of two observations (before and after a decision) and the
+command, so the node can learn online from exactly what it was trained on. Touching the ball
+and touching a wall are read from the observations with the robot's and ball's geometry.
+
+==============  =====================  ===================  ==============================
+behaviour       features               outputs              reward (per decision)
+==============  =====================  ===================  ==============================
+pursuit         angle_to_ball          steering (rad)       cos(angle_to_ball)
+approach_ball   |angle|, distance      speed, turn rate     Algorithm 1's speed match and
+                (ball)                 (mirrored by side)   moving-away terms, -wall band;
+                                                            ends +2 within 12 cm at S1, -3
+                                                            on touching the ball or a wall
+hold_ball       |angle|, distance      speed, turn rate     +0.4 within 10 cm at S1, -1 if
+                (ball)                 (mirrored by side)   the distance grew, -1 nearer
+                                                            than 7 cm, -3.3 in the wall
+                                                            band; ends -3 on touching the
+                                                            ball or a wall, or beyond 60 cm
+escape_wall     |angle_from_wall|,     speed, turn rate     -0.2 a decision, -1 more in the
+                distance_to_wall       (mirrored by side)   15 cm band; ends facing away 17
+                                                            cm or more out, -20 on contact
+==============  =====================  ===================  ==============================
+
+"Mirrored by side": the features use the magnitude of the angle and the turn is signed by its
+side, so the ball (or wall) on the left and on the right are one case learnt once. ROS-free;
+SI units (m, rad, m/s, rad/s).
+"""
+
+from dataclasses import dataclass
+import math
+
+from fgnp_sim.observation import observe, WALL_DIRECTIONS
+from fgnp_sim.parameters import WorldConfig
+from fgnp_sim.world import Pose
+import numpy as np
+
+from .fql import FuzzyOutput, STEERING
+from .genome import PAPER_SPEED_LEVELS, PAPER_SPEED_THRESHOLDS
+from .nodes import CommandChange
+
+S1 = PAPER_SPEED_LEVELS[0]  # m/s
+GEOMETRY = WorldConfig()  # the robot's and ball's sizes the rewards judge contact with
+HALF_ROBOT = 0.5 * GEOMETRY.robot_size  # m
+BALL_RADIUS = 0.5 * GEOMETRY.ball_diameter  # m
+# The open field of the ball behaviours: walls far from where they are learnt, which are
+# the business of escape_wall and of the GNP.
+OPEN_FIELD = WorldConfig(field_length=3.0, field_width=3.0, start_wall_clearance=1.0)
+
+CONTACT_GAP = 0.001  # m: a gap this small between two bodies is a touch
+BALL_MOVED = 0.001  # m: a ball moved this far since the last decision was touched
+GREW = 1e-4  # m: Algorithm 1's moving-away tolerance (0.01 cm): the distance grew
+WALL_BAND = 0.15  # m: Dw2, the band whose steps Algorithm 1 punishes
+ARRIVED = 0.12  # m: approach_ball hands over within this of the ball
+NEAR = PAPER_SPEED_THRESHOLDS[0]  # m: Db1, within this hold_ball is paid
+TOO_NEAR = 0.07  # m: nearer, a corner of the robot is about to sweep the ball
+LOST = 0.60  # m: hold_ball has lost the ball beyond this
+OUT_OF_BAND = 0.20  # m: Dw1; escape_wall has done its job facing away this far from the wall
+FACING_AWAY = math.radians(100)  # rad: |angle_from_wall| beyond this faces away
+RUN_IN_UNTIL = 0.19  # m: escape_wall's run-in episodes start this near the wall
+RUN_IN_STEPS = 120  # control steps: the longest run-in
+
+
+def side(angle):
+    """Return +1 for an angle (rad) on the left (ccw, >= 0), -1 on the right."""
+    return 1.0 if angle >= 0.0 else -1.0
+
+
+def speed_level(distance):
+    """Return the level (m/s) the paper's speed rule asks for at `distance` (m) from the ball."""
+    for level, threshold in zip(PAPER_SPEED_LEVELS, PAPER_SPEED_THRESHOLDS):
+        if distance < threshold:
+            return level
+    return PAPER_SPEED_LEVELS[-1]
+
+
+def ball_position(o):
+    """Return the ball's (x, y) (m) in the field frame, from an observation."""
+    north, east, south, west = o.wall_distances
+    robot_x, robot_y = 0.5 * (west - east), 0.5 * (south - north)
+    angle = o.heading + o.angle_to_ball
+    return (robot_x + o.distance_to_ball * math.cos(angle),
+            robot_y + o.distance_to_ball * math.sin(angle))
+
+
+def ball_gap(o):
+    """Return the gap (m) between the robot's square and the ball, from an observation."""
+    x = abs(o.distance_to_ball * math.cos(o.angle_to_ball))
+    y = abs(o.distance_to_ball * math.sin(o.angle_to_ball))
+    return math.hypot(max(x - HALF_ROBOT, 0.0), max(y - HALF_ROBOT, 0.0)) - BALL_RADIUS
+
+
+def wall_gap(o):
+    """Return the gap (m) between the robot's square and its nearest wall."""
+    a = o.angle_from_wall
+    return o.distance_to_wall - HALF_ROBOT * (abs(math.cos(a)) + abs(math.sin(a)))
+
+
+def touched_ball(before, after):
+    """Tell whether the robot touched the ball between two observations."""
+    if ball_gap(after) < CONTACT_GAP:
+        return True
+    (x0, y0), (x1, y1) = ball_position(before), ball_position(after)
+    return math.hypot(x1 - x0, y1 - y0) > BALL_MOVED
+
+
+# -- features and commands -------------------------------------------------------------------
+
+def pursuit_features(o):
+    """Return the pursuit node's input: the angle to the ball (rad)."""
+    return (o.angle_to_ball,)
+
+
+def ball_features(o):
+    """Return the ball behaviours' inputs: |angle to the ball| (rad), distance to it (m)."""
+    return (abs(o.angle_to_ball), o.distance_to_ball)
+
+
+def wall_features(o):
+    """Return escape_wall's inputs: |angle from the nearest wall| (rad), distance to it (m)."""
+    return (abs(o.angle_from_wall), o.distance_to_wall)
+
+
+def steering_command(o, outputs, gain):
+    """Return the pursuit's command: its steering angle (rad); the speed is left as it is."""
+    return CommandChange(steering=outputs[0])
+
+
+def ball_side_command(o, outputs, gain):
+    """Speed (m/s) and turn rate (rad/s, to the ball's side) as a CommandChange."""
+    return CommandChange(speed=outputs[0], steering=side(o.angle_to_ball) * outputs[1] / gain)
+
+
+def wall_side_command(o, outputs, gain):
+    """Speed (m/s) and turn rate (rad/s, away from the wall) as a CommandChange."""
+    return CommandChange(speed=outputs[0],
+                         steering=side(o.angle_from_wall) * outputs[1] / gain)
+
+
+# -- rewards: (reward, the decision ended the episode) ------------------------------------------
+
+def pursuit_reward(before, after, change):
+    """cos(angle_to_ball) after the decision: +1 facing the ball, -1 facing away."""
+    return math.cos(after.angle_to_ball), False
+
+
+def _algorithm_1_terms(before, after, paid_speed):
+    # Algorithm 1's speed match (+6), moving away (-15) and wall band (-50), over 15.
+    grew = after.distance_to_ball - before.distance_to_ball > GREW
+    return (6.0 * paid_speed - 15.0 * grew - 50.0 * (after.distance_to_wall < WALL_BAND)) / 15.0
+
+
+def never_done(o):
+    """Tell that a pursuit episode never reaches a goal state (it has none)."""
+    return False
+
+
+def arrived(o):
+    """approach_ball's goal: within ARRIVED of the ball (hold_ball's business from here)."""
+    return o.distance_to_ball < ARRIVED
+
+
+def lost(o):
+    """hold_ball's end: the ball is beyond LOST (approach_ball's business from here)."""
+    return o.distance_to_ball > LOST
+
+
+def escaped(o):
+    """escape_wall's goal: facing away from the wall, OUT_OF_BAND or more from it."""
+    return abs(o.angle_from_wall) > FACING_AWAY and o.distance_to_wall >= OUT_OF_BAND
+
+
+def approach_reward(before, after, change):
+    """Approach fast, brake: arriving within ARRIVED at S1 pays 2, a touch costs 3."""
+    if touched_ball(before, after) or wall_gap(after) < CONTACT_GAP:
+        return -3.0, True
+    reward = _algorithm_1_terms(before, after,
+                                change.speed == speed_level(after.distance_to_ball))
+    if arrived(after):
+        return reward + (2.0 if change.speed == S1 else 0.0), True
+    return reward, False
+
+
+def hold_reward(before, after, change):
+    """Stay within NEAR at S1 and never let the distance grow; never touch the ball."""
+    if touched_ball(before, after) or wall_gap(after) < CONTACT_GAP or lost(after):
+        return -3.0, True
+    reward = _algorithm_1_terms(before, after,
+                                after.distance_to_ball < NEAR and change.speed == S1)
+    return reward - (after.distance_to_ball < TOO_NEAR), False
+
+
+def escape_reward(before, after, change):
+    """Leave the wall band facing away, soon: every decision costs, a contact 20."""
+    # Costs only, no prize for escaping: used on and on, a prize could be won again and
+    # again by turning back and forth at the goal. 20: more than any way out of the band
+    # costs, so a crash never looks cheaper.
+    if wall_gap(after) < CONTACT_GAP:
+        return -20.0, True
+    return -0.2 - (after.distance_to_wall < WALL_BAND), escaped(after)
+
+
+# -- training episodes: (world, seed) -> the step-0 state -----------------------------------
+
+def random_start(world, seed):
+    """Robot and ball placed by the world's own rule (start clearance and separation)."""
+    return world.reset(seed=seed)
+
+
+def approach_start(world, seed):
+    """Half the episodes start anywhere, half 0.13 to 0.4 m from the ball (the braking)."""
+    rng = np.random.default_rng(seed)
+    if rng.random() < 0.5:
+        return world.reset(seed=seed)
+    ball_x, ball_y = rng.uniform(-0.5, 0.5, 2)
+    distance, around = rng.uniform(0.13, 0.4), rng.uniform(-math.pi, math.pi)
+    robot = Pose(ball_x + distance * math.cos(around), ball_y + distance * math.sin(around),
+                 rng.uniform(-math.pi, math.pi))
+    return world.reset(seed=seed, robot=robot, ball=Pose(ball_x, ball_y))
+
+
+def hold_start(world, seed):
+    """
+    Place the robot near a still ball, any bearing and heading.
+
+    Half the episodes beside it (7.8 to 13 cm), half from 13 to 50 cm (it closes in at S1
+    before it circles).
+    """
+    rng = np.random.default_rng(seed)
+    ball_x, ball_y = rng.uniform(-0.5, 0.5, 2)
+    distance = rng.uniform(0.078, 0.13) if rng.random() < 0.5 else rng.uniform(0.13, 0.5)
+    around = rng.uniform(-math.pi, math.pi)
+    robot = Pose(ball_x + distance * math.cos(around), ball_y + distance * math.sin(around),
+                 rng.uniform(-math.pi, math.pi))
+    return world.reset(seed=seed, robot=robot, ball=Pose(ball_x, ball_y))
+
+
+def _beside_wall(world, rng, wall, distance):
+    # A point `distance` (m) from wall N, E, S or W of the field, within 0.4 m of its middle.
+    along = rng.uniform(-0.4, 0.4)
+    hl, hw = world.half_length, world.half_width
+    return ((along, hw - distance), (hl - distance, along), (along, distance - hw),
+            (distance - hl, along))[wall]
+
+
+def escape_start(world, seed):
+    """
+    Place the robot near a wall of the real field, the ball far off; half the episodes each way.
+
+    At rest 6 to 30 cm from the wall, any heading; or run in: from 25 to 45 cm, heading
+    within 70 deg of the wall, driven straight at S1..S4 until 19 cm from it (a robot the
+    GNP hands over at speed).
+    """
+    rng = np.random.default_rng(seed)
+    wall = int(rng.integers(4))
+    if rng.random() < 0.5:
+        x, y = _beside_wall(world, rng, wall, rng.uniform(0.06, 0.30))
+        return world.reset(seed=seed, robot=Pose(x, y, rng.uniform(-math.pi, math.pi)),
+                           ball=Pose(0.0, 0.0))
+    x, y = _beside_wall(world, rng, wall, rng.uniform(0.25, 0.45))
+    heading = WALL_DIRECTIONS[wall] + rng.uniform(-1.2, 1.2)
+    state = world.reset(seed=seed, robot=Pose(x, y, heading), ball=Pose(0.0, 0.0))
+    speed = PAPER_SPEED_LEVELS[int(rng.integers(len(PAPER_SPEED_LEVELS)))]
+    for _ in range(RUN_IN_STEPS):
+        if observation_of(world, state).distance_to_wall < RUN_IN_UNTIL:
+            break
+        state, _ = world.step(speed, 0.0)
+    return state
+
+
+@dataclass(frozen=True)
+class Training:
+    """How a behaviour is trained (`train_behaviour`); speeds in m/s, times in steps."""
+
+    episodes: int
+    steps: int  # control steps per episode
+    hold: int  # control steps each decision holds
+    epsilon_start: float
+    epsilon_end: float
+    learning_rate: float  # falls linearly to a tenth of it over the episodes
+    discount: float
+    online_learning_rate: float  # the model's rate when it learns online in test mode
+    speeds: tuple = ()  # a steering-only behaviour drives at these, cycled over episodes
+
+
+@dataclass(frozen=True)
+class Behaviour:
+    """A learned behaviour; see the module docstring."""
+
+    name: str  # the node type; its shipped model is `<name>_default`
+    summary: str
+    inputs: tuple  # (feature name, centers) of the default partition
+    outputs: tuple  # FuzzyOutput
+    actions: tuple  # one tuple of output values each
+    features: object  # Observation -> input values
+    command: object  # (Observation, outputs, steering gain 1/s) -> CommandChange
+    reward: object  # (Observation before, after, CommandChange) -> (reward, ended)
+    # Observation -> whether it is past the behaviour's episode (its goal reached, or the
+    # ball lost): an episode is never started there, nor is anything learnt online from it.
+    done: object
+    start: object  # (World, seed) -> the step-0 State
+    world: WorldConfig
+    training: Training
+
+    @property
+    def default_model(self):
+        """Return the name of the shipped model."""
+        return f'{self.name}_default'
+
+
+def _deg(*values):
+    return tuple(math.radians(v) for v in values)
+
+
+SPEED = FuzzyOutput('speed', 'strongest')  # m/s: one of the levels, never between them
+TURN_RATE = FuzzyOutput('turn_rate', 'mean')  # rad/s
+_SPINS = ((0.0, 8.0), (0.0, 20.0))  # turns on the spot, rad/s
+
+PURSUIT = Behaviour(
+    name='pursuit', summary="the paper's ball pursuit: steer to face the ball",
+    inputs=(('angle_to_ball', tuple(np.linspace(-math.pi, math.pi, 9).tolist())),),
+    outputs=(STEERING,),
+    actions=tuple((a,) for a in _deg(-90, -60, -30, -15, 0, 15, 30, 60, 90)),
+    features=pursuit_features, command=steering_command, reward=pursuit_reward,
+    done=never_done,
+    start=random_start, world=OPEN_FIELD,
+    training=Training(episodes=1000, steps=300, hold=6, epsilon_start=0.5, epsilon_end=0.02,
+                      learning_rate=0.1, discount=0.0, online_learning_rate=0.1,
+                      speeds=PAPER_SPEED_LEVELS))
+
+APPROACH_BALL = Behaviour(
+    name='approach_ball', summary='approach the ball fast and brake to S1 beside it',
+    inputs=(('abs_angle_to_ball', _deg(0, 20, 45, 90, 135, 180)),
+            ('distance_to_ball', (0.08, 0.12, 0.2, 0.3, 0.5, 0.8, 1.5))),
+    outputs=(SPEED, TURN_RATE),
+    actions=tuple((s, t) for s in PAPER_SPEED_LEVELS for t in (0.0, 2.0, 4.0, 8.0, 14.0, 20.0))
+    + _SPINS,
+    features=ball_features, command=ball_side_command, reward=approach_reward,
+    done=arrived,
+    start=approach_start, world=OPEN_FIELD,
+    training=Training(episodes=8000, steps=300, hold=3, epsilon_start=0.3, epsilon_end=0.01,
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01))
+
+HOLD_BALL = Behaviour(
+    name='hold_ball', summary='circle the ball at about 8 cm without touching it',
+    inputs=(('abs_angle_to_ball', _deg(0, 45, 70, 80, 90, 100, 110, 135, 180)),
+            ('distance_to_ball', (0.065, 0.072, 0.08, 0.09, 0.10, 0.12, 0.15, 0.25, 0.5))),
+    outputs=(SPEED, TURN_RATE),
+    actions=tuple((S1, t) for t in (-8.0, -4.0, -2.0, 0.0, 2.0, 3.5, 4.5, 5.0, 5.5, 6.0, 6.5,
+                                    7.0, 8.0, 10.0, 12.0, 16.0)) + ((0.0, 20.0), (0.0, -20.0)),
+    features=ball_features, command=ball_side_command, reward=hold_reward,
+    done=lost,
+    start=hold_start, world=OPEN_FIELD,
+    training=Training(episodes=20000, steps=300, hold=2, epsilon_start=0.3, epsilon_end=0.01,
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01))
+
+ESCAPE_WALL = Behaviour(
+    name='escape_wall', summary='turn away from a near wall, on the spot where it must',
+    inputs=(('abs_angle_from_wall', _deg(0, 30, 60, 90, 120, 180)),
+            ('distance_to_wall', (0.04, 0.08, 0.12, 0.16, 0.2, 0.3))),
+    outputs=(SPEED, TURN_RATE),
+    actions=((0.0, 5.0), (0.0, 10.0), (0.0, 20.0), (S1, 0.0)),
+    features=wall_features, command=wall_side_command, reward=escape_reward,
+    done=escaped,
+    start=escape_start, world=WorldConfig(),
+    training=Training(episodes=10000, steps=200, hold=2, epsilon_start=0.3, epsilon_end=0.01,
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01))
+
+BEHAVIOURS = {b.name: b for b in (PURSUIT, APPROACH_BALL, HOLD_BALL, ESCAPE_WALL)}
+
+
+def observation_of(world, state):
+    """Return the Observation of a world State."""
+    return observe(state.robot_x, state.robot_y, state.robot_theta, state.ball_x, state.ball_y,
+                   world.half_length, world.half_width)

@@ -1,0 +1,84 @@
+"""
+Fuzzy-RL processing nodes: a learned behaviour (`fgnp_controller.behaviours`) run by its model.
+
+Greedy and frozen during evolution; epsilon-greedy and learning online from the behaviour's
+own reward when the individual learns (test mode), in the states its training episodes cover
+(not past its goal, `Behaviour.done`). Every instance of a type in an individual
+shares the individual's one model of that type (`NodeContext.models`).
+"""
+
+from . import ProcessingNode
+from .. import behaviours
+
+
+class LearnedBehaviour(ProcessingNode):
+    """A processing node that runs one behaviour's Fuzzy-RL model; subclasses name it."""
+
+    behaviour = None  # a behaviours.Behaviour
+    learns = True
+
+    def __init__(self, params, context):
+        """Bind the individual's model of this type."""
+        super().__init__(params, context)
+        self.model = context.models[self.type_name]
+        self.gain = context.steering_gain
+        self.rng = None
+        self.pending = None
+
+    def reset(self, rng):
+        """Keep the episode's generator for exploration."""
+        self.rng = rng
+        self.pending = None
+
+    def act(self, observation):
+        """Act by the model: greedily, or epsilon-greedily when learning."""
+        behaviour, context = self.behaviour, self.context
+        x = behaviour.features(observation)
+        # Past its goal the node acts greedily and learns nothing: no training episode
+        # starts there, so what follows says nothing about its behaviour.
+        if context.learn and not behaviour.done(observation):
+            outputs, firing = self.model.explore(x, self.rng, context.epsilon)
+            change = behaviour.command(observation, outputs, self.gain)
+            self.pending = (observation, firing, change)
+            return change
+        return behaviour.command(observation, self.model.greedy(x), self.gain)
+
+    def learn(self, observation):
+        """Update the model from the step that followed the last action."""
+        if self.pending is not None:
+            before, firing, change = self.pending
+            reward, ended = self.behaviour.reward(before, observation, change)
+            self.model.update(firing, self.behaviour.features(observation), reward, ended)
+            self.pending = None
+
+
+class FuzzyRL(LearnedBehaviour):
+    """The paper's pre-trained Fuzzy-RL ball-pursuit system: angle_to_ball in, steering out."""
+
+    type_name = 'fuzzy_rl'
+    behaviour = behaviours.PURSUIT
+
+
+class ApproachBall(LearnedBehaviour):
+    """Approach the ball fast and brake to S1 beside it (speed and turn rate)."""
+
+    type_name = 'approach_ball'
+    behaviour = behaviours.APPROACH_BALL
+
+
+class HoldBall(LearnedBehaviour):
+    """Circle the ball at about 8 cm at S1 without touching it (speed and turn rate)."""
+
+    type_name = 'hold_ball'
+    behaviour = behaviours.HOLD_BALL
+
+
+class EscapeWall(LearnedBehaviour):
+    """Turn away from a near wall and leave its band, on the spot where it must."""
+
+    type_name = 'escape_wall'
+    behaviour = behaviours.ESCAPE_WALL
+
+
+PAPER_TYPES = (FuzzyRL,)
+TYPES = (FuzzyRL, ApproachBall, HoldBall, EscapeWall)

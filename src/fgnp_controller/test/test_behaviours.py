@@ -1,0 +1,148 @@
+"""
+The learned behaviours: their recipes give the shipped models, which learnt their behaviour.
+
+Each trained afresh by its recipe is the shipped model, and does its behaviour measurably
+better than untrained, against a bar stated per node.
+
+The bars are on 20 (pursuit: 10) held-out episodes of the behaviour's own start distribution,
+greedy, a decision every control step as in a GNP (`train_behaviour.figures`).
+"""
+
+import math
+
+from fgnp_controller import behaviours, genome
+from fgnp_controller.fql import FuzzyQModel
+from fgnp_controller.train_behaviour import figures, HELD_OUT_SEEDS, train, untrained_model
+import numpy as np
+import pytest
+
+NAMES = ('pursuit', 'approach_ball', 'hold_ball', 'escape_wall')
+
+
+@pytest.fixture(scope='module')
+def trained():
+    # The shipped recipe (seed 0), trained afresh: the longest is hold_ball, about 80 s.
+    return {name: train(behaviours.BEHAVIOURS[name], seed=0) for name in NAMES}
+
+
+@pytest.mark.parametrize('name', NAMES)
+def test_the_recipe_trained_afresh_is_the_shipped_model(trained, name):
+    behaviour = behaviours.BEHAVIOURS[name]
+    shipped = genome.installed_model(behaviour.default_model
+                                     if name != 'pursuit' else genome.DEFAULT_MODEL)
+    assert np.array_equal(trained[name].q, shipped.q)
+    assert shipped.training['behaviour'] == name and shipped.training['seed'] == 0
+    assert shipped.learning_rate == behaviour.training.online_learning_rate
+
+
+@pytest.mark.parametrize('speed', [0.5, 1.0, 1.5, 2.0])
+def test_pursuit_learns_to_face_the_ball_at_every_speed_level(trained, speed):
+    seeds = HELD_OUT_SEEDS[:10]
+    before = figures(behaviours.PURSUIT, untrained_model(behaviours.PURSUIT), seeds,
+                     speed=speed)['mean_abs_angle']
+    after = figures(behaviours.PURSUIT, trained['pursuit'], seeds, speed=speed)['mean_abs_angle']
+    assert before > math.radians(85)  # untrained: all q equal, it spins at -90 degrees
+    # Above S1 even an ideal pursuit law (steer = angle to the ball) averages 55 to 75
+    # degrees here: within its grip the robot cannot turn tightly enough to keep facing a
+    # ball it has just hit, so it circles it. The bar is clearly better than untrained.
+    assert after < before - math.radians(10)
+    if speed == 0.5:
+        assert after < math.radians(25)
+
+
+def test_pursuit_steers_straight_at_a_ball_dead_ahead_and_towards_one_aside(trained):
+    model = trained['pursuit']
+    assert abs(model.greedy((0.0,))[0]) <= math.radians(5)
+    assert model.greedy((math.radians(60),))[0] > 0.0
+    assert model.greedy((math.radians(-60),))[0] < 0.0
+
+
+def test_approach_ball_arrives_beside_the_ball_at_s1_without_touching_it(trained):
+    behaviour = behaviours.APPROACH_BALL
+    before = figures(behaviour, untrained_model(behaviour), HELD_OUT_SEEDS)
+    after = figures(behaviour, trained['approach_ball'], HELD_OUT_SEEDS)
+    # Bar: 90 % of the episodes arrive within 12 cm at S1 untouched (untrained: 5 %).
+    assert before['arrived'] <= 0.1 and after['arrived'] >= 0.9
+    assert after['touched'] <= 0.05 and after['contact'] <= before['contact']
+
+
+def test_hold_ball_keeps_beside_the_ball_without_touching_it(trained):
+    behaviour = behaviours.HOLD_BALL
+    before = figures(behaviour, untrained_model(behaviour), HELD_OUT_SEEDS)
+    after = figures(behaviour, trained['hold_ball'], HELD_OUT_SEEDS)
+    # Bar: within 10 cm on 80 % of the steps of episodes that start beside the ball, the
+    # distance growing on at most 2 % of them, and no episode touches the ball.
+    assert before['near'] < 0.1 and after['near'] >= 0.8
+    assert after['grew'] <= 0.02 and after['touched'] == 0.0
+
+
+def test_escape_wall_turns_away_and_leaves_the_band(trained):
+    behaviour = behaviours.ESCAPE_WALL
+    before = figures(behaviour, untrained_model(behaviour), HELD_OUT_SEEDS)
+    after = figures(behaviour, trained['escape_wall'], HELD_OUT_SEEDS)
+    # Bar: 85 % of the episodes face away 20 cm out within 1 s (untrained: 15 %), never
+    # more wall contacts than untrained (a robot run in at 2 m/s from 19 cm cannot stop).
+    assert before['escaped'] <= 0.3 and after['escaped'] >= 0.85
+    assert after['contact'] <= before['contact']
+
+
+@pytest.mark.parametrize('name', NAMES[1:])
+def test_a_learned_node_learns_online_from_its_own_reward_in_test_mode(name):
+    from fgnp_controller.interpreter import Program
+    from fgnp_controller.episode import run_episode
+    from fgnp_sim.world import World
+    document = genome.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': name, 'time': 1, 'next': 1}]
+    genome.validate(document)
+    behaviour = behaviours.BEHAVIOURS[name]
+    world = World(behaviour.world)
+    program = Program(document, learn=True, epsilon=0.05)
+    shipped = genome.installed_model(behaviour.default_model)
+    state = behaviour.start(world, 5)
+    run_episode(world, program, 5, 6, 60, poses=(
+        (state.robot_x, state.robot_y, state.robot_theta), (state.ball_x, state.ball_y)))
+    learnt = program.models[name]
+    assert learnt is not shipped and not np.array_equal(learnt.q, shipped.q)
+    frozen = Program(document)
+    run_episode(world, frozen, 5, 6, 60)
+    assert np.array_equal(frozen.models[name].q, shipped.q)
+
+
+def test_every_reward_reads_contact_from_the_observations():
+    from fgnp_sim.observation import observe
+    # A robot facing a wall squarely, its face 0.5 mm from it; and one 10 cm off.
+    touching = observe(0.0, 0.65 - 0.0375 - 0.0005, math.pi / 2, 0.3, 0.0, 0.75, 0.65)
+    clear = observe(0.0, 0.65 - 0.0375 - 0.1, math.pi / 2, 0.3, 0.0, 0.75, 0.65)
+    change = behaviours.CommandChange(speed=0.5, steering=0.0)
+    assert behaviours.escape_reward(clear, touching, change) == (-20.0, True)
+    assert behaviours.escape_reward(clear, clear, change)[1] is False
+    # The ball 0.5 mm from the robot's front face.
+    ball = observe(0.0, 0.0, 0.0, 0.0375 + behaviours.BALL_RADIUS + 0.0005, 0.0, 0.75, 0.65)
+    assert behaviours.ball_gap(ball) == pytest.approx(0.0005)
+    assert behaviours.hold_reward(ball, ball, change) == (-3.0, True)
+
+
+def test_a_model_that_does_not_fit_its_node_type_is_refused():
+    document = genome.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': 'hold_ball', 'time': 1, 'next': 1}]
+    document['behaviour_models'] = {
+        'hold_ball': genome.installed_model('escape_wall_default').to_dict()}
+    with pytest.raises(genome.GenomeError, match=r'\$\.behaviour_models\.hold_ball: a hold_ball '
+                       'model reads'):
+        genome.validate(document)
+    document['behaviour_models'] = {'orbit': 'hold_ball_default'}
+    with pytest.raises(genome.GenomeError, match='not a learned node type'):
+        genome.validate(document)
+
+
+def test_a_genome_can_embed_a_behaviour_model():
+    document = genome.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': 'escape_wall', 'time': 1, 'next': 1}]
+    model = FuzzyQModel.from_dict(genome.installed_model('escape_wall_default').to_dict())
+    model.q[:] = 0.0
+    document['behaviour_models'] = {'escape_wall': model.to_dict()}
+    assert np.array_equal(genome.resolve_models(genome.validate(document))['escape_wall'].q,
+                          model.q)
