@@ -6,7 +6,8 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build evolve evolve-orbit experiment test fuzz soak bench lint lock clean
+.PHONY: all setup build evolve evolve-paper evolve-learned models sensitivity experiment test fuzz \
+	soak bench lint lock clean
 
 all: build
 
@@ -17,16 +18,35 @@ build: setup
 	@$(ENV) && $(COLCON_BUILD) 2>&1 | grep -v "doesn't contain any 'local_setup" ; \
 		exit $${PIPESTATUS[0]}
 
-# The main job: an evolution with the paper's settings (config/evolve.yaml of fgnp_evolver).
+# The main job: an evolution with the paper's settings on the orbit variant's node set (the
+# paper's six node types plus a pre-built orbit node and a ball-distance judgement: the
+# system that does the job; config/evolve.yaml of fgnp_evolver).
 # Extra options: make evolve ARGS="--generations 10 --out runs/mine"
 evolve: build
 	@$(ENV) && ros2 run fgnp_evolver evolve $(ARGS)
 
-# The orbit variant (not the paper's system): the paper's node types plus an orbit node and a
-# ball-distance judgement (config/evolve_orbit.yaml of fgnp_evolver).
-evolve-orbit: build
+# The paper's exact node set (config/evolve_paper.yaml).
+evolve-paper: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_orbit.yaml $(ARGS)
+		--config src/fgnp_evolver/config/evolve_paper.yaml $(ARGS)
+
+# GNP with pre-trained Fuzzy-RL behaviour nodes and no hand-written behaviour node
+# (config/evolve_learned.yaml).
+evolve-learned: build
+	@$(ENV) && ros2 run fgnp_evolver evolve \
+		--config src/fgnp_evolver/config/evolve_learned.yaml $(ARGS)
+
+# Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0.
+models: build
+	@$(ENV) && for behaviour in pursuit approach_ball hold_ball escape_wall; do \
+		ros2 run fgnp_controller train_behaviour --behaviour $$behaviour --seed 0 \
+			-o src/fgnp_controller/models/$${behaviour}_default.json || exit 1; done
+
+# The claims against the world: fixed controllers across world variants
+# (config/experiments/sensitivity.yaml) into results/sensitivity.
+sensitivity: build
+	@$(ENV) && ros2 run fgnp_evolver sensitivity \
+		--config src/fgnp_evolver/config/experiments/sensitivity.yaml $(ARGS)
 
 # The committed results: every arm and seed of config/experiments/paper.yaml into
 # results/paper (resumable: run it again after an interruption).

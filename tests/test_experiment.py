@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 
-EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network')
+EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned')
 
 
 def tiny_config():

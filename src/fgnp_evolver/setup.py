@@ -28,6 +28,7 @@ setup(
             'bench = fgnp_evolver.commands.bench:main',
             'experiment = fgnp_evolver.commands.experiment:main',
             'soak = fgnp_evolver.commands.soak:main',
+            'sensitivity = fgnp_evolver.commands.sensitivity:main',
         ],
     },
 )

@@ -1,5 +1,14 @@
-# Evolution with the paper's settings (Algorithm 2). `ros2 run fgnp_evolver evolve` reads this
-# file unless --config names another; command-line options override single values.
+# The main job (`make evolve`, `ros2 run fgnp_evolver evolve`): Algorithm 2 with the paper's
+# settings on the orbit variant's node set, the paper's six node types plus `orbit` (the
+# shadowing behaviour of arm (d) as a pre-built processing node, fgnp_controller.shadowing:
+# approach at S4 and S3, brake to S1 within 0.4 m, circle the ball at 8.5 cm, turn back where
+# the circle would meet a wall, turn away from a wall within 0.2 m ahead) and `ball_distance`
+# (near, middle, far). Not the paper's exact node set: with the paper's six alone no evolved
+# controller keeps off the walls (the pursuit node touches the ball, which then sticks to the
+# robot's face and is pushed into a wall); that set is config/evolve_paper.yaml (`make
+# evolve-paper`), GNP with pre-trained Fuzzy-RL behaviours config/evolve_learned.yaml.
+# --config names another file (a partial one: its values over these, its genome.instances
+# in place of these); command-line options override single values.
 seed: 0                      # the run seed: every random draw of the run derives from it
 generations: 50              # at least 50 in the paper
 population: 200              # 3 elites + 77 mutants + 120 crossover children
@@ -27,6 +36,8 @@ genome:                      # random initial individuals: instances per node ty
     avoid_west: 2
     speed: 4
     fuzzy_rl: 4
+    ball_distance: 2         # the orbit variant's two node types
+    orbit: 4
   time_range: [1, 5]         # execution times of processing nodes, control steps
   fuzzy_rl_model: pursuit_default
   steering_gain: 10.0        # 1/s
@@ -39,9 +50,12 @@ fitness:                     # Algorithm 1, in the paper's units
   pursuit_every_step: false  # true: the pursuit reward counts at every step
   moving_away_tolerance_cm: 0.01  # "moves away": the distance grew by more than this (cm)
 
-validation:                  # picks best.json: fixed episodes of their own seed stream
-  top: 10                    # every generation, the top 10 by training fitness play them
-  episodes: 10               # best.json: the best validation mean of the run
+validation:                  # picks best.json: fixed episodes of their own seed streams
+  top: 10                    # every generation, the top 10 by training fitness play them;
+  episodes: 10               # no wall contact there first, then the best validation mean
+  finalists: 5               # the run's 5 best by that order, kept for the final pick:
+  pick_episodes: 200         # after the last generation they play 200 more; best.json is
+                             # the one with no wall contact there, then the best mean
 
 test:                        # after the run: best.json and the top elites, held-out episodes
   elites: 5

@@ -8,6 +8,7 @@ wrong type or range gets a message that names the key.
 import copy
 import hashlib
 import json
+import math
 import os
 import re
 
@@ -52,6 +53,14 @@ SCHEMA = {
             'time_range': {'type': 'array', 'items': dict(_INT, minimum=1, maximum=100000),
                            'minItems': 2, 'maxItems': 2},
             'fuzzy_rl_model': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,100}$'},
+            # Fuzzy sets of judgement types, in the judged unit (m, rad), replacing the
+            # type's default: a list of {name, points: [a, b, c]}, one branch each.
+            'judgement_sets': {'type': 'object', 'maxProperties': 100, 'additionalProperties': {
+                'type': 'array', 'minItems': 1, 'maxItems': 64, 'items': {
+                    'type': 'object', 'additionalProperties': False,
+                    'required': ['name', 'points'], 'properties': {
+                        'name': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,64}$'},
+                        'points': _numbers(3)}}}},
             'steering_gain': dict(_NUM, exclusiveMinimum=0, maximum=1000)}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
@@ -64,8 +73,11 @@ SCHEMA = {
             'pursuit_every_step': {'type': 'boolean'},
             'moving_away_tolerance_cm': dict(_NUM, minimum=0, maximum=100)}},
         'validation': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'top': dict(_INT, minimum=0, maximum=100000),
-            'episodes': dict(_INT, minimum=0, maximum=100000)}},
+            # Both at least 1: without validation no figure could be called one.
+            'top': dict(_INT, minimum=1, maximum=100000),
+            'episodes': dict(_INT, minimum=1, maximum=100000),
+            'finalists': dict(_INT, minimum=1, maximum=1000),
+            'pick_episodes': dict(_INT, minimum=0, maximum=100000)}},
         'test': {'type': 'object', 'additionalProperties': False, 'properties': {
             'elites': dict(_INT, minimum=0, maximum=1000),
             'episodes': dict(_INT, minimum=0, maximum=100000),
@@ -117,8 +129,23 @@ def load_config(path=None):
     """Read a config file (default: the shipped one); raise ConfigError."""
     path = path or default_config_path()
     document = read_yaml_mapping(path)
-    merged = merge(base_defaults(), document) if path != default_config_path() else document
+    merged = overlay(base_defaults(), document) if path != default_config_path() else document
     return validate(merged, path)
+
+
+def overlay(base, partial):
+    """
+    Return a partial config over a full one, its node set in place of the base's.
+
+    As `merge`, except that the partial config's `genome.instances` replaces the base's
+    instead of adding node types to it.
+    """
+    result = merge(base, partial)
+    instances = partial.get('genome', {}).get('instances') \
+        if isinstance(partial.get('genome'), dict) else None
+    if instances is not None:
+        result['genome']['instances'] = copy.deepcopy(instances)
+    return result
 
 
 class _NoAliasLoader(yaml.SafeLoader):
@@ -189,6 +216,10 @@ def validate(config, source='config'):
         problem = instances_problem(instances)
         if problem:
             raise ConfigError(f'{source}: genome.instances: {problem}')
+    for kind, sets in config.get('genome', {}).get('judgement_sets', {}).items():
+        problem = judgement_sets_problem(kind, sets)
+        if problem:
+            raise ConfigError(f'{source}: genome.judgement_sets.{kind}: {problem}')
     problem = world_problem(config.get('world', {}))
     if problem:
         raise ConfigError(f'{source}: world: {problem}')
@@ -220,6 +251,23 @@ def world_problem(world):
         WorldConfig.from_mapping(world)
     except (TypeError, ValueError, OverflowError) as error:
         return str(error)
+    return None
+
+
+def judgement_sets_problem(kind, sets):
+    """Say why fuzzy sets cannot serve judgement type `kind`, or None."""
+    from fgnp_controller import nodes
+    from fgnp_controller.nodes.judgement import FuzzyJudgement
+    try:
+        cls = nodes.node_class(kind)
+    except nodes.UnknownNodeType as error:
+        return str(error)
+    if not issubclass(cls, FuzzyJudgement):
+        return f"'{kind}' is not a judgement type with fuzzy sets"
+    for k, fuzzy_set in enumerate(sets):
+        a, b, c = fuzzy_set['points']
+        if not all(map(math.isfinite, (a, b, c))) or not a <= b <= c:
+            return f'[{k}].points: a fuzzy set needs finite a <= b <= c, got {[a, b, c]}'
     return None
 
 

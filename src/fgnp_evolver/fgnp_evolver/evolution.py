@@ -6,10 +6,15 @@ elites every `every` generations and on stagnation, score the top `validation.to
 fixed validation episodes, record, breed generation g + 1 (elites, mutants, crossover
 children), write the checkpoint.
 
-`best.json` is the individual with the best validation mean of the whole run, not the best
-single training score: with few training episodes per individual, the best training score
-of 10,000 individuals is mostly a lucky episode. The validation episodes are the same every
-generation and come from a seed stream of their own, apart from training and test.
+`best.json` is picked on validation episodes, not by the best single training score: with
+few training episodes per individual, the best training score of 10,000 individuals is mostly
+a lucky episode. Every generation the top `validation.top` play the validation episodes (the
+same every generation, a seed stream of their own, apart from training and test); the one
+that touched no wall there comes first, then the best validation mean (`pick_key`). The
+`validation.finalists` best of the whole run by that order are kept; after the last
+generation they play `validation.pick_episodes` more episodes (a stream of their own again,
+enough that a rare wall contact shows), and best.json is the finalist that touched no wall
+there, then the best mean (the paper picked by watching the top 5 elites).
 
 The checkpoint after generation g holds the bred population of generation g + 1 and the GA
 generator's state, so `--resume` starts with generation g + 1 and ends exactly where an
@@ -45,6 +50,9 @@ class EvolutionState:
     elapsed: float = 0.0  # s of evolution before this process
     elites: list = field(default_factory=list)  # best of the last generation, with scores
     tells: list = field(default_factory=list)  # optimizer cmaes: each generation's fitness
+    finalists: list = field(default_factory=list)  # the run's best candidates by pick_key
+    pick: list = field(default_factory=list)  # the finalists on the pick episodes, in order
+    picked: dict = None  # the final pick (best.json), after the last generation
 
     def to_dict(self):
         """Return the state as plain JSON data."""
@@ -85,6 +93,8 @@ def initial_state(config):
     fitness = FitnessConfig(**config.get('fitness', {}))
     settings['speed_levels'] = fitness.speed_levels
     settings['speed_thresholds'] = fitness.ball_distances
+    settings['judgement_sets'] = dict(genomes.DEFAULT_JUDGEMENT_SETS,
+                                      **genome_config.get('judgement_sets', {}))
     population = [genomes.random_genome(genome_config['instances'], rng,
                                         tuple(genome_config.get('time_range', (1, 5))),
                                         **settings)
@@ -110,6 +120,11 @@ def best_validation(best):
     return best.get('validation', best['fitness'])
 
 
+def pick_key(candidate):
+    """Order candidates: no wall contact on validation first, then the validation mean."""
+    return (candidate.get('validation_wall_contacts', 0) == 0, best_validation(candidate))
+
+
 def validation_episodes(config):
     """Return the run's validation episodes (the same every generation), maybe none."""
     validation = config.get('validation', {})
@@ -117,6 +132,58 @@ def validation_episodes(config):
         return []
     return episodes_for(config['seed'], VALIDATION_STREAM, 0, validation['episodes'],
                         config['steps'])
+
+
+def pick_episodes(config):
+    """Return the episodes the finalists play for the final pick, maybe none."""
+    count = config.get('validation', {}).get('pick_episodes', 0)
+    if not validation_episodes(config) or not count:
+        return []
+    return episodes_for(config['seed'], VALIDATION_STREAM, 1, count, config['steps'])
+
+
+def _keep_finalists(finalists, candidates, count):
+    # The `count` best distinct genomes by pick_key; an earlier one wins a tie.
+    kept = list(finalists)
+    for candidate in candidates:
+        if all(candidate['genome'] != other['genome'] for other in kept):
+            kept.append(candidate)
+    kept.sort(key=pick_key, reverse=True)  # stable: the earlier first among equals
+    return kept[:count]
+
+
+def chosen(state):
+    """Return the individual best.json holds: the final pick, else the best so far."""
+    return state.picked or state.best
+
+
+def final_pick(config, state, evaluator):
+    """
+    Play the finalists on the pick episodes; make the first by pick_key `state.picked`.
+
+    `state.pick` gets one row per finalist (its generation, validation figures and the
+    pick's), in the finalists' order. Without pick episodes nothing is picked (best.json is
+    the best so far). The pick's episodes are not counted in `state.evaluations`, which a
+    longer run resumed from here goes on counting as an uninterrupted one.
+    """
+    episodes = pick_episodes(config)
+    if not state.finalists or not episodes:
+        return state
+    scores = evaluator.evaluate([f['genome'] for f in state.finalists], episodes,
+                                settings_from_config(config))
+    rows = [{'finalist': k + 1, 'generation': f['generation'],
+             'validation_fitness': f['validation'],
+             'validation_wall_contacts': f['validation_wall_contacts'],
+             'pick_fitness': score.fitness, 'pick_wall_contacts': score.wall_contacts,
+             'pick_mean_distance': score.mean_distance, 'pick_wall_share': score.wall_share}
+            for k, (f, score) in enumerate(zip(state.finalists, scores))]
+    chosen = max(range(len(rows)), key=lambda k: (
+        rows[k]['pick_wall_contacts'] == 0, rows[k]['pick_fitness'], -k))
+    for k, row in enumerate(rows):
+        row['picked'] = k == chosen
+    state.pick = rows
+    state.picked = dict(state.finalists[chosen], pick=rows[chosen])
+    return state
 
 
 def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
@@ -127,6 +194,7 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         if config.get('optimizer', 'gnp') == 'cmaes' else None
     validation = validation_episodes(config)
     validation_top = config.get('validation', {}).get('top', 0) if validation else 0
+    finalists = config.get('validation', {}).get('finalists', 5)
     rng = np.random.default_rng()
     rng.bit_generator.state = state.rng_state
     settings = settings_from_config(config)
@@ -137,6 +205,7 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         reporter.start(config, state)
     while state.generation < config['generations']:
         g = state.generation
+        state.picked, state.pick = None, []  # a longer run picks again at its end
         episodes = episodes_for(config['seed'], TRAIN_STREAM, g, config['episodes'],
                                 config['steps'])
         population = state.population
@@ -156,19 +225,24 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         order = ga.ranking(fitnesses)
         top = scores[order[0]]
         if validation:
-            # The top by training fitness, scored on the validation episodes; the best of
-            # them (the earlier rank on a tie) competes with the best so far.
-            candidates = order[:validation_top]
-            checked = evaluator.evaluate([population[i] for i in candidates], validation,
-                                         settings)
-            state.evaluations += len(candidates) * len(validation)
-            pick = max(range(len(candidates)), key=lambda k: (checked[k].fitness, -k))
-            chosen, chosen_validation = candidates[pick], checked[pick].fitness
+            # The top by training fitness, scored on the validation episodes; the first of
+            # them by pick_key (the earlier rank on a tie) competes with the best so far.
+            ranks = order[:validation_top]
+            checked = evaluator.evaluate([population[i] for i in ranks], validation, settings)
+            state.evaluations += len(ranks) * len(validation)
+            candidates = [{'genome': population[i], 'generation': g,
+                           'validation': score.fitness,
+                           'validation_wall_contacts': score.wall_contacts,
+                           **score_dict(scores[i])} for i, score in zip(ranks, checked)]
         else:
-            chosen, chosen_validation = order[0], top.fitness
-        if state.best is None or chosen_validation > best_validation(state.best):
-            state.best = {'genome': population[chosen], 'generation': g,
-                          'validation': chosen_validation, **score_dict(scores[chosen])}
+            candidates = [{'genome': population[order[0]], 'generation': g,
+                           'validation': top.fitness,
+                           'validation_wall_contacts': top.wall_contacts, **score_dict(top)}]
+        chosen = max(range(len(candidates)), key=lambda k: (pick_key(candidates[k]), -k))
+        chosen = candidates[chosen]
+        state.finalists = _keep_finalists(state.finalists, candidates, finalists)
+        if state.best is None or pick_key(chosen) > pick_key(state.best):
+            state.best = chosen
             state.stagnant = 0
         else:
             state.stagnant += 1
@@ -177,8 +251,10 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
                'mean_fitness': float(np.mean(fitnesses)), 'std_fitness': float(np.std(fitnesses)),
                'best_ever_fitness': max(top.fitness, state.history[-1]['best_ever_fitness'])
                if state.history else top.fitness,
-               'validation_fitness': chosen_validation,
+               'validation_fitness': chosen['validation'],
+               'validation_wall_contacts': chosen['validation_wall_contacts'],
                'best_validation_fitness': best_validation(state.best),
+               'best_validation_wall_contacts': state.best['validation_wall_contacts'],
                'evaluations': state.evaluations,
                'elapsed_s': round(elapsed, 3)}
         state.history.append(row)
@@ -198,6 +274,8 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
                 config.get('crossover_probability', 0.5))
             state.rng_state = rng.bit_generator.state
         state.generation = g + 1
+        if state.generation == config['generations']:
+            final_pick(config, state, evaluator)
         for reporter in reporters:
             reporter.generation(config, state, row)
     for reporter in reporters:
@@ -220,7 +298,7 @@ def held_out_test(config, state, evaluator):
     if not episodes_count or state.best is None:
         return []
     episodes = episodes_for(config['seed'], TEST_STREAM, 0, episodes_count, config['steps'])
-    tested = [('best', state.best)] + list(enumerate(elites, start=1))
+    tested = [('best', chosen(state))] + list(enumerate(elites, start=1))
     scores = evaluator.evaluate([entry['genome'] for _, entry in tested], episodes,
                                 settings_from_config(config, test=True))
     return [{'rank': rank, 'training_fitness': entry['fitness'],

@@ -14,7 +14,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
-from .evolution import Reporter
+from .evolution import chosen, Reporter
 
 
 def genome_sha256(genome):
@@ -44,7 +44,7 @@ class StatsReporter(Reporter):
 
     def generation(self, config, state, row):
         """Publish ~/stats, and ~/best_genome when the best changed."""
-        genome = state.best['genome']
+        genome = chosen(state)['genome']
         digest = genome_sha256(genome)
         self.node.stats_pub.publish(GenerationStats(
             generation=row['generation'], best_fitness=row['best_fitness'],

@@ -26,10 +26,10 @@ from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atom
 import yaml
 
 from . import baselines
-from .config import (ConfigError, default_config_path, load_config, merge, read_yaml_mapping,
-                     shipped_config_path, validate)
+from .config import (ConfigError, default_config_path, load_config, merge, overlay,
+                     read_yaml_mapping, shipped_config_path, validate)
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
-from .evolution import evolve, Reporter, score_dict
+from .evolution import chosen, evolve, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
                                  showcase_seed, summary_markdown)
 from .fitness import FitnessConfig, mean_score
@@ -90,9 +90,9 @@ def run_config(experiment, arm, seed):
             'fuzzy_rl_model': genome.get('fuzzy_rl_model', genomes.DEFAULT_MODEL)}})
         config['genome']['instances'] = genome['instances']  # replace, do not merge types
     if 'config' in arm:
-        # A variant: a shipped partial evolve config on top (its node types are added, or
-        # another optimizer is named).
-        config = merge(config, read_yaml_mapping(shipped_config_path(arm['config'])))
+        # A variant: a shipped partial evolve config on top (its node set, or another
+        # optimizer).
+        config = overlay(config, read_yaml_mapping(shipped_config_path(arm['config'])))
     # The experiment's overrides last: they hold for every arm (a tiny experiment's sizes).
     config = merge(merge(config, experiment.get('evolve', {})), {'seed': seed})
     return validate(config, f"arm {arm.get('genome', arm.get('config'))}, seed {seed}")
@@ -164,8 +164,12 @@ class Experiment:
         episodes, settings = held_out_settings(self.config, FitnessConfig(**config['fitness']))
         score = self.evaluator.evaluate([genome], episodes, settings)[0]
         history = [row['best_ever_fitness'] for row in state.history]
-        summary = {'arm': name, 'seed': seed, 'training_best_fitness': state.best['fitness'],
-                   'training_best_generation': state.best['generation'],
+        picked = chosen(state)
+        summary = {'arm': name, 'seed': seed, 'training_best_fitness': picked['fitness'],
+                   'training_best_generation': picked['generation'],
+                   'validation_fitness': picked.get('validation'),
+                   'validation_wall_contacts': picked.get('validation_wall_contacts'),
+                   'pick': picked.get('pick'),
                    'convergence_generation': convergence_generation(history),
                    'held_out': score_dict(score), 'held_out_episodes': len(episodes),
                    'evaluations': state.evaluations}

@@ -59,6 +59,16 @@ def showcase_seed(runs):
     return best['seed']
 
 
+BAR_FITNESS = 4000.0  # the paper's result, by Algorithm 1
+BAR_DISTANCE = 0.25  # m: a mean distance to the ball that is following it
+
+
+def meets_bar(held_out):
+    """Tell whether a held-out score does the job: >= 4,000, no wall contact, <= 0.25 m."""
+    return held_out['fitness'] >= BAR_FITNESS and held_out['wall_contacts'] == 0 and \
+        held_out['mean_distance'] <= BAR_DISTANCE
+
+
 def aggregate(config, runs, fixed):
     """Return the summary: per arm statistics, the tests between arms, the claims."""
     arms = {}
@@ -71,10 +81,12 @@ def aggregate(config, runs, fixed):
             'convergence_generation': _stats([r['convergence_generation'] for r in results]),
             'training_mean_generation_best': _stats(
                 [r['training_mean_generation_best'] for r in results]),
+            'seeds_meeting_the_bar': [r['seed'] for r in results if meets_bar(r['held_out'])],
         }
     for name, result in fixed.items():
         held = result['held_out']
-        arms[name] = {'kind': config['arms'][name]['kind'], **held_out_stats([held])}
+        arms[name] = {'kind': config['arms'][name]['kind'], **held_out_stats([held]),
+                      'meets_the_bar': meets_bar(held)}
     names = list(runs)
     tests, training_tests = {}, {}
     for i, a in enumerate(names):
@@ -123,8 +135,8 @@ def summary_markdown(summary):
              f"{summary['held_out']['steps']} steps (Algorithm 1; mean per episode).", '',
              '| arm | runs | held-out fitness mean (std) [min, max] | wall contacts per run '
              '| steps within 15 cm of a wall | mean distance (m) | steps within 10 cm '
-             '| speed matched |',
-             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |']
+             '| speed matched | meets the bar |',
+             '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |']
     for name, arm in summary['arms'].items():
         f = arm['held_out_fitness']
 
@@ -136,7 +148,8 @@ def summary_markdown(summary):
                      f"| {arm['held_out_wall_contacts']['mean']:.1f} "
                      f"| {share('held_out_wall_share')} "
                      f"| {arm['held_out_mean_distance']['mean']:.3f} "
-                     f"| {share('held_out_near_share')} | {share('held_out_speed_share')} |")
+                     f"| {share('held_out_near_share')} | {share('held_out_speed_share')} "
+                     f'| {_bar(arm)} |')
     training = {name: arm['training_mean_generation_best']
                 for name, arm in summary['arms'].items() if arm['kind'] == 'evolve'}
     if training:
@@ -152,6 +165,8 @@ def summary_markdown(summary):
             for name, test in summary[key].items():
                 lines.append(f"| {label}: {name} | {test['u']:.1f} | {test['p_value']:.4f} "
                              f"| {test['cliffs_delta']:+.2f} |")
+    lines += ['', f'The bar: held-out fitness {BAR_FITNESS:,.0f} or more, no wall contact, a '
+              f'mean distance to the ball of {BAR_DISTANCE} m at most.']
     claims = summary['claims']
     if claims:
         lines += ['', '| claim | measured | holds |', '| --- | --- | --- |',
@@ -170,3 +185,14 @@ def summary_markdown(summary):
                      f"| generations {claims['convergence_generations']} "
                      f"| {'yes' if claims['claim_4_converges_within_50'] else 'no'} |")
     return '\n'.join(lines) + '\n'
+
+
+def _bar(arm):
+    # Seeds meeting the bar of an evolving arm, or yes / no for a fixed one; '-' when the
+    # summary was written before the bar was.
+    if 'seeds_meeting_the_bar' in arm:
+        seeds = arm['seeds_meeting_the_bar']
+        return f"{len(seeds)} of {len(arm['seeds'])}" + (f' (seeds {seeds})' if seeds else '')
+    if 'meets_the_bar' in arm:
+        return 'yes' if arm['meets_the_bar'] else 'no'
+    return '-'

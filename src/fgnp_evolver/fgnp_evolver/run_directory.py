@@ -5,12 +5,15 @@ A run directory and the reporters that fill it.
 file               content
 =================  ====================================================================
 config.yaml        the resolved config of the run
-best.json          the genome with the best validation mean, loadable by the controller as
-                   it is; its `provenance` has training and validation fitness, breakdown,
-                   seed, config hash and generation
+best.json          the picked genome (evolution.final_pick: no wall contact on validation
+                   first, then the validation mean), loadable by the controller as it is;
+                   its `provenance` has training and validation fitness and wall contacts,
+                   the pick's figures, breakdown, seed, config hash and generation
 history.csv        per generation: best, mean and std training fitness, best so far, the
-                   generation's best validation mean and the best so far, evaluations,
-                   wall-clock
+                   generation's pick on validation (mean, wall contacts) and the best so
+                   far, evaluations, wall-clock
+pick.csv           after the last generation: every finalist on the pick episodes (its
+                   generation, validation and pick figures, which one was picked)
 elites/            the top 5 of the last generation, elite_1.json (best) .. elite_5.json
 checkpoint.json    everything --resume needs; rewritten atomically after every generation
 test_report.*      the top elites on held-out episodes (JSON and Markdown)
@@ -31,13 +34,18 @@ from fgnp_controller.jsonio import (JsonError, read_json, schema_message, write_
 import yaml
 
 from .config import config_hash, ConfigError, validate
-from .evolution import best_validation, EvolutionState, Reporter, validation_episodes
+from .evolution import (best_validation, chosen, EvolutionState, pick_episodes, Reporter,
+                        validation_episodes)
 
 CHECKPOINT_FORMAT = 'fgnp-checkpoint'
 CHECKPOINT_VERSION = 1
 HISTORY_FIELDS = ('generation', 'best_fitness', 'mean_fitness', 'std_fitness',
-                  'best_ever_fitness', 'validation_fitness', 'best_validation_fitness',
-                  'evaluations', 'elapsed_s')
+                  'best_ever_fitness', 'validation_fitness', 'validation_wall_contacts',
+                  'best_validation_fitness', 'best_validation_wall_contacts', 'evaluations',
+                  'elapsed_s')
+PICK_FIELDS = ('finalist', 'generation', 'validation_fitness', 'validation_wall_contacts',
+               'pick_fitness', 'pick_wall_contacts', 'pick_mean_distance', 'pick_wall_share',
+               'picked')
 
 
 class RunDirectoryError(RuntimeError):
@@ -90,6 +98,9 @@ STATE_SCHEMA = {
         'elapsed': {'type': 'number', 'minimum': 0},
         'elites': {'type': 'array', 'items': _SCORED},
         'tells': {'type': 'array', 'items': {'type': 'array', 'items': _NUMBER}},
+        'finalists': {'type': 'array', 'items': _SCORED},
+        'pick': {'type': 'array', 'items': {'type': 'object'}},
+        'picked': {'oneOf': [{'type': 'null'}, _SCORED]},
     },
 }
 
@@ -119,8 +130,11 @@ def _state_problem(fields, config):
     genomes_at = [(f'$.state.population[{k}]', g) for k, g in enumerate(fields['population'])]
     if fields.get('best'):
         genomes_at.append(('$.state.best.genome', fields['best']['genome']))
-    genomes_at += [(f'$.state.elites[{k}].genome', e['genome'])
-                   for k, e in enumerate(fields.get('elites', []))]
+    for key in ('elites', 'finalists'):
+        genomes_at += [(f'$.state.{key}[{k}].genome', e['genome'])
+                       for k, e in enumerate(fields.get(key, []))]
+    if fields.get('picked'):
+        genomes_at.append(('$.state.picked.genome', fields['picked']['genome']))
     for where, genome in genomes_at:
         try:
             genomes.validate(genome)
@@ -166,26 +180,30 @@ def load_checkpoint(directory):
 
 
 def best_genome(config, state):
-    """Return the best genome with its provenance."""
-    best = dict(state.best['genome'])
+    """Return best.json: the picked (else the best so far) genome with its provenance."""
+    entry = chosen(state)
+    best = dict(entry['genome'])
     best['provenance'] = {
-        'fitness': state.best['fitness'], 'breakdown': state.best['breakdown'],
-        'validation_fitness': best_validation(state.best),
+        'fitness': entry['fitness'], 'breakdown': entry['breakdown'],
+        'validation_fitness': best_validation(entry),
+        'validation_wall_contacts': entry.get('validation_wall_contacts'),
         'validation_episodes': len(validation_episodes(config)),
-        'generation': state.best['generation'], 'seed': config['seed'],
-        'config_hash': config_hash(config), 'wall_contacts': state.best['wall_contacts'],
+        'pick': entry.get('pick'), 'pick_episodes': len(pick_episodes(config)) if
+        entry.get('pick') else 0,
+        'generation': entry['generation'], 'seed': config['seed'],
+        'config_hash': config_hash(config), 'wall_contacts': entry['wall_contacts'],
         'episodes': config['episodes'], 'steps': config['steps'],
         'made_by': 'ros2 run fgnp_evolver evolve'}
     return best
 
 
-def history_csv(history):
-    """Return history rows as CSV text."""
+def history_csv(history, fields=HISTORY_FIELDS):
+    """Return history rows (or other rows of `fields`) as CSV text."""
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=HISTORY_FIELDS, lineterminator='\n')
+    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator='\n')
     writer.writeheader()
     for row in history:
-        writer.writerow({k: row.get(k, '') for k in HISTORY_FIELDS})
+        writer.writerow({k: row.get(k, '') for k in fields})
     return buffer.getvalue()
 
 
@@ -206,6 +224,9 @@ class RunDirectoryReporter(Reporter):
         join = os.path.join
         write_json_atomic(join(self.directory, 'best.json'), best_genome(config, state))
         write_text_atomic(join(self.directory, 'history.csv'), history_csv(state.history))
+        if state.pick:
+            write_text_atomic(join(self.directory, 'pick.csv'),
+                              history_csv(state.pick, PICK_FIELDS))
         os.makedirs(join(self.directory, 'elites'), exist_ok=True)
         for rank, elite in enumerate(state.elites[:5], start=1):
             document = dict(elite['genome'])

@@ -10,13 +10,14 @@ import sys
 from fgnp_controller import genome as genomes
 from fgnp_evolver.config import ConfigError, load_config, merge, validate
 from fgnp_evolver.evaluation.local import LocalEvaluator
-from fgnp_evolver.evolution import evolve, held_out_test
+from fgnp_evolver.evolution import chosen, evolve, final_pick, held_out_test, pick_key
 from fgnp_evolver.run_directory import (load_checkpoint, prepare, RunDirectoryError,
                                         RunDirectoryReporter)
 import pytest
 import yaml
 
 SMALL = {'generations': 4, 'population': 10, 'episodes': 2, 'steps': 60, 'seed': 11,
+         'validation': {'top': 3, 'episodes': 3, 'finalists': 3, 'pick_episodes': 6},
          'hill_climbing': {'top': 2, 'every': 2, 'stagnation': 2, 'budget': 4},
          'test': {'elites': 3, 'episodes': 2, 'learn': True, 'epsilon': 0.1}, 'workers': 1}
 
@@ -72,7 +73,8 @@ def test_the_run_directory_holds_every_file(tmp_path):
     config = small_config()
     state = run(tmp_path, config)
     best = genomes.load(tmp_path / 'best.json')
-    assert best['provenance']['fitness'] == state.best['fitness']
+    assert best['provenance']['fitness'] == chosen(state)['fitness']
+    assert best['provenance']['pick']['picked'] and best['provenance']['pick_episodes'] == 6
     assert set(best['provenance']['breakdown']) == {
         'wall_bonus', 'pursuit_reward', 'speed_match', 'wall_penalty', 'moving_away_penalty',
         'final_distance'}
@@ -81,8 +83,13 @@ def test_the_run_directory_holds_every_file(tmp_path):
     assert [int(r['generation']) for r in rows] == [0, 1, 2, 3]
     assert set(rows[0]) == {'generation', 'best_fitness', 'mean_fitness', 'std_fitness',
                             'best_ever_fitness', 'validation_fitness',
-                            'best_validation_fitness', 'evaluations', 'elapsed_s'}
-    assert float(rows[-1]['best_validation_fitness']) == pytest.approx(
+                            'validation_wall_contacts', 'best_validation_fitness',
+                            'best_validation_wall_contacts', 'evaluations', 'elapsed_s'}
+    picks = list(csv.DictReader((tmp_path / 'pick.csv').open()))
+    assert [int(r['finalist']) for r in picks] == list(range(1, len(state.finalists) + 1))
+    assert [r['picked'] for r in picks].count('True') == 1
+    picked = next(r for r in picks if r['picked'] == 'True')
+    assert float(picked['validation_fitness']) == pytest.approx(
         best['provenance']['validation_fitness'])
     assert float(rows[-1]['best_ever_fitness']) == pytest.approx(
         max(float(r['best_fitness']) for r in rows))
@@ -100,7 +107,7 @@ def test_held_out_elites_are_tested_on_seeds_never_used_in_training(tmp_path):
     with LocalEvaluator(1) as evaluator:
         rows = held_out_test(config, state, evaluator)
     assert [r['rank'] for r in rows] == ['best', 1, 2, 3]
-    assert rows[0]['validation_fitness'] == state.best['validation']
+    assert rows[0]['validation_fitness'] == chosen(state)['validation']
     for row in rows:
         assert set(row) >= {'fitness', 'wall_contacts', 'mean_distance', 'near_share',
                             'wall_share', 'speed_share', 'training_fitness'}
@@ -110,10 +117,12 @@ def test_held_out_elites_are_tested_on_seeds_never_used_in_training(tmp_path):
                                          VALIDATION_STREAM)
     test_seeds = {e.world_seed for e in episodes_for(11, TEST_STREAM, 0, 2, 60)}
     validation_seeds = {e.world_seed for e in episodes_for(11, VALIDATION_STREAM, 0, 10, 60)}
+    pick_seeds = {e.world_seed for e in episodes_for(11, VALIDATION_STREAM, 1, 6, 60)}
     train_seeds = {e.world_seed for g in range(4)
                    for e in episodes_for(11, TRAIN_STREAM, g, 2, 60)}
     assert not test_seeds & train_seeds
     assert not validation_seeds & (train_seeds | test_seeds)
+    assert not pick_seeds & (validation_seeds | train_seeds | test_seeds)
 
 
 def test_best_json_is_the_best_validation_mean(tmp_path):
@@ -129,21 +138,53 @@ def test_best_json_is_the_best_validation_mean(tmp_path):
         pytest.approx(state.best['validation'])
     # Each generation's top candidates were checked: none of the last generation's top 3
     # scores better on validation than best.json.
-    last_top = [evaluate_genome(e['genome'], episodes, settings).fitness
-                for e in state.elites[:3]]
-    assert state.best['validation'] >= max(last_top) - 1e-9
-    history = [row['validation_fitness'] for row in state.history]
-    assert state.best['validation'] == pytest.approx(max(history))
-    assert state.history[-1]['best_validation_fitness'] == pytest.approx(max(history))
+    # The best so far is the first by pick_key: no wall contact on validation, then the
+    # validation mean; no generation's pick comes before it.
+    keys = [(row['validation_wall_contacts'] == 0, row['validation_fitness'])
+            for row in state.history]
+    assert pick_key(state.best) == max(keys)
+    assert state.history[-1]['best_validation_fitness'] == pytest.approx(max(keys)[1])
     # Validation episodes count in the budget: 10 x 2 training + 3 x 3 per generation.
     assert state.history[0]['evaluations'] == 10 * 2 + 3 * 3
 
 
-def test_without_validation_best_json_is_the_best_training_score(tmp_path):
-    config = small_config(validation={'top': 0, 'episodes': 0})
-    state = run(tmp_path, config)
-    assert state.best['fitness'] == max(row['best_fitness'] for row in state.history)
-    assert state.best['validation'] == state.best['fitness']
+@pytest.mark.parametrize('validation', [{'top': 0}, {'episodes': 0}])
+def test_a_run_without_validation_is_refused(validation):
+    # Without validation no figure could honestly be called a validation fitness.
+    with pytest.raises(ConfigError, match='validation'):
+        small_config(validation=validation)
+
+
+class ScriptedEvaluator:
+    # Scores each genome by its `provenance.script`: (fitness, wall contacts) per call.
+    def evaluate(self, genomes_played, episodes, settings):
+        from fgnp_evolver.fitness import EpisodeScore
+        return [EpisodeScore(g['script'][0], {}, g['script'][1], 0.1, 0.5) for g in
+                genomes_played]
+
+
+def test_the_pick_puts_an_elite_that_touched_a_wall_after_one_that_did_not():
+    from fgnp_evolver.evolution import EvolutionState
+    config = small_config()
+    # Finalists in pick_key order: the first scored better on validation but touched a
+    # wall there; the pick episodes show it again, and the second is picked.
+    finalists = [{'genome': {'script': (900.0, 3)}, 'generation': 3, 'validation': 950.0,
+                  'validation_wall_contacts': 0, 'fitness': 1.0, 'breakdown': {},
+                  'wall_contacts': 0},
+                 {'genome': {'script': (500.0, 0)}, 'generation': 2, 'validation': 600.0,
+                  'validation_wall_contacts': 0, 'fitness': 1.0, 'breakdown': {},
+                  'wall_contacts': 0},
+                 {'genome': {'script': (700.0, 0)}, 'generation': 1, 'validation': 990.0,
+                  'validation_wall_contacts': 2, 'fitness': 1.0, 'breakdown': {},
+                  'wall_contacts': 0}]
+    state = EvolutionState(4, [], {}, best=finalists[0], finalists=finalists)
+    final_pick(config, state, ScriptedEvaluator())
+    assert state.picked['genome'] == {'script': (700.0, 0)}
+    assert [row['picked'] for row in state.pick] == [False, False, True]
+    assert state.pick[0]['pick_wall_contacts'] == 3
+    # And on validation in the loop: contacts first, then the mean.
+    assert sorted(finalists, key=pick_key, reverse=True)[0]['validation'] == 950.0
+    assert pick_key(finalists[2]) < pick_key(finalists[1])
 
 
 @pytest.mark.parametrize('change, words', [

@@ -11,8 +11,8 @@ held_out:
   learn: true                # the controller's test mode: epsilon-greedy, online learning
   epsilon: 0.05
 # results/paper/best.json (and its pictures and bag): the best run of this arm on the
-# held-out episodes, among those with no wall contact if any. The orbit variant, the evolved
-# controller that does the job; the claims are measured on arm (a) all the same.
+# held-out episodes, among those with no wall contact if any. The orbit variant, the main
+# job's system; the claims are measured on arm (a) all the same.
 showcase: gnp_orbit
 arms:
   gnp_fuzzy_rl:              # (a) the paper's system
@@ -22,12 +22,14 @@ arms:
     kind: evolve
     genome: genome_no_fuzzy_rl.yaml
   gnp_orbit:                 # variant, not the paper's: (a)'s nodes plus orbit and ball_distance
-    kind: evolve
-    genome: genome.yaml
-    config: evolve_orbit.yaml
+    kind: evolve             # (the main job, config/evolve.yaml)
+    config: evolve.yaml
   cmaes_network:             # (e) CMA-ES over a small neural controller, the same budget
     kind: evolve
     config: evolve_cmaes.yaml
+  gnp_learned:               # (f) (a)'s nodes plus pre-trained Fuzzy-RL behaviours and two
+    kind: evolve             # judgements, no hand-written behaviour node
+    config: evolve_learned.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)

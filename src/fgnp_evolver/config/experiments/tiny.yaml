@@ -7,7 +7,7 @@ evolve:
   steps: 60
   hill_climbing: {top: 1, every: 2, stagnation: 0, budget: 2}
   episodes: 1
-  validation: {top: 2, episodes: 2}
+  validation: {top: 2, episodes: 2, finalists: 2, pick_episodes: 2}
   test: {elites: 2, episodes: 1}
   workers: 2
 held_out:
@@ -26,8 +26,10 @@ arms:
     genome: genome_no_fuzzy_rl.yaml
   gnp_orbit:
     kind: evolve
-    genome: genome.yaml
-    config: evolve_orbit.yaml
+    config: evolve.yaml
   cmaes_network:
     kind: evolve
     config: evolve_cmaes.yaml
+  gnp_learned:
+    kind: evolve
+    config: evolve_learned.yaml

@@ -1,0 +1,10 @@
+# A tiny sensitivity run for the tests: two variants, the fixed controllers, few steps.
+name: sensitivity_tiny
+episodes: {seed: 3, count: 2, steps: 60, learn: true, epsilon: 0.05}
+controllers:
+  example: {kind: example}
+  fuzzy_rl_only: {kind: fuzzy_rl_only}
+  rules: {kind: rules}
+variants:
+  default: {}
+  grip_30: {max_acceleration: 30.0}
