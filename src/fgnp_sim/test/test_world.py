@@ -306,12 +306,12 @@ print(marks[3000], marks[12000])
 
 def test_resets_do_not_grow_memory():
     # A fresh space per episode must not keep the old ones alive: after 3,000 resets,
-    # 9,000 more add less than 10 MB (the allocator moves a few MB either way; the leak of
-    # issue 13, ~4 MB a thousand resets, would add 36). In a process of its own, so that
-    # no other test's memory counts.
+    # 9,000 more add less than 15 MB (measured here: 8.3 MB, once 10.05 MB on a loaded
+    # machine; the leak of issue 13, ~4 MB a thousand resets, would add 36). In a process
+    # of its own, so that no other test's memory counts.
     import subprocess
     import sys
     out = subprocess.run([sys.executable, '-c', LEAK_PROBE], capture_output=True, text=True,
                          timeout=300, check=True).stdout.split()
     warm, later = float(out[0]), float(out[1])
-    assert later - warm < 10.0, (warm, later)
+    assert later - warm < 15.0, (warm, later)
