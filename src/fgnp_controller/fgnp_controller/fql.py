@@ -146,6 +146,8 @@ class FuzzyQModel:
         # Per output: its value in every action, and whether the strongest rule decides.
         self._columns = tuple((tuple(a[k] for a in self.actions), o.combine == 'strongest')
                               for k, o in enumerate(self.outputs))
+        self._pursuit_like = len(self.inputs) == 1 and self.outputs[0].combine == 'mean' and \
+            len(self.outputs) == 1
         best = np.argmax(self.q, axis=1)
         self._greedy_action = best.tolist()
         self._best_value = self.q[np.arange(rules), best].tolist()
@@ -201,6 +203,18 @@ class FuzzyQModel:
 
     def greedy(self, x):
         """Return the greedy outputs (a tuple) for the input values `x`."""
+        if self._pursuit_like:
+            # One input, one averaged output (the pursuit node, at every step of evolution):
+            # the same sum as below, without building the firing.
+            centers = self.inputs[0].centers
+            value, values, best = x[0], self._columns[0][0], self._greedy_action
+            if value <= centers[0]:
+                return (values[best[0]],)
+            if value >= centers[-1]:
+                return (values[best[-1]],)
+            i = bisect_right(centers, value) - 1
+            upper = (value - centers[i]) / (centers[i + 1] - centers[i])
+            return ((1.0 - upper) * values[best[i]] + upper * values[best[i + 1]],)
         rules, degrees = self.fire(x)
         best = self._greedy_action
         return self._combine(degrees, [best[r] for r in rules])

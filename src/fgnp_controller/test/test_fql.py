@@ -164,3 +164,10 @@ def test_a_version_1_document_reads_as_one_angle_input_and_a_steering_output():
 def test_bad_version_2_models_are_refused(document, words):
     with pytest.raises(ModelError, match=words):
         FuzzyQModel.from_dict(document)
+
+
+def test_the_one_input_shortcut_gives_what_the_general_path_gives():
+    model = small_model()
+    rng = np.random.default_rng(0)
+    for x in [-2.0, -1.0, -0.6, 0.0, 0.3, 1.0, 2.5, *rng.uniform(-1.5, 1.5, 200)]:
+        assert model.greedy((x,)) == model.explore((x,), rng, 0.0)[0]
