@@ -1,0 +1,62 @@
+"""The sensitivity command on a tiny config: the tables, one row per variant and controller."""
+
+import json
+import os
+import subprocess
+
+import pytest
+
+
+def shipped(name):
+    from ament_index_python.packages import get_package_share_directory
+    return os.path.join(get_package_share_directory('fgnp_evolver'), 'config', 'experiments',
+                        name)
+
+
+def sensitivity(config, out, cwd):
+    return subprocess.run(['ros2', 'run', 'fgnp_evolver', 'sensitivity', '--config', str(config),
+                           '--out', str(out), '--workers', '1'],
+                          capture_output=True, text=True, cwd=cwd, timeout=600)
+
+
+def test_a_tiny_run_writes_every_cell(tmp_path):
+    result = sensitivity(shipped('sensitivity_tiny.yaml'), tmp_path / 'out', tmp_path)
+    assert result.returncode == 0, result.stderr
+    document = json.loads((tmp_path / 'out' / 'sensitivity.json').read_text())
+    cells = {(row['variant'], row['controller']) for row in document['rows']}
+    assert cells == {(v, c) for v in ('default', 'grip_30')
+                     for c in ('example', 'fuzzy_rl_only', 'rules')}
+    # The grip changes the physics: some controller scores differently in the two worlds.
+    fitness = {(row['variant'], row['controller']): row['fitness'] for row in document['rows']}
+    assert any(fitness[('default', c)] != fitness[('grip_30', c)]
+               for c in ('example', 'fuzzy_rl_only', 'rules'))
+    table = (tmp_path / 'out' / 'sensitivity.md').read_text()
+    assert '| grip_30 | max_acceleration = 30.0 |' in table
+    assert '## Fitness' in table and '## Wall-contact steps' in table
+    # The same config gives the same files (no wall-clock time in them).
+    again = sensitivity(shipped('sensitivity_tiny.yaml'), tmp_path / 'again', tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert (tmp_path / 'again' / 'sensitivity.json').read_text() == \
+        (tmp_path / 'out' / 'sensitivity.json').read_text()
+
+
+@pytest.mark.parametrize('text, words', [
+    ('name: x\nepisodes: {seed: 1, count: 0, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {}}\n', 'episodes.count'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: magic}}\n'
+     'variants: {d: {}}\n', 'controllers.r.kind'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {gravity: 3}}\n', "unknown setting 'gravity'"),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {max_acceleration: .nan}}\n', 'max_acceleration'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\n'
+     'controllers: {g: {kind: arm, arm: nope, results: nowhere}}\nvariants: {d: {}}\n',
+     'no finished run'),
+])
+def test_bad_configs_get_one_line(tmp_path, text, words):
+    config = tmp_path / 'bad.yaml'
+    config.write_text(text)
+    result = sensitivity(config, tmp_path / 'out', tmp_path)
+    assert result.returncode == 2
+    assert words in result.stderr and 'Traceback' not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
