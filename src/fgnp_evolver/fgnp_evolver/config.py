@@ -197,8 +197,26 @@ def merge(base, override):
     return result
 
 
+def _not_finite(value, path=()):
+    # The path of the first number that is NaN or infinite (JSON Schema's ranges let NaN
+    # through: every comparison with it is false), or None.
+    if isinstance(value, float) and not math.isfinite(value):
+        return path
+    items = value.items() if isinstance(value, dict) else \
+        enumerate(value) if isinstance(value, list) else ()
+    for key, item in items:
+        found = _not_finite(item, path + (key,))
+        if found is not None:
+            return found
+    return None
+
+
 def validate(config, source='config'):
     """Check a config mapping against the schema and its cross-field rules."""
+    where = _not_finite(config)
+    if where is not None:
+        raise ConfigError(f"{source}: {'.'.join(map(str, where)) or '(top level)'}: every "
+                          'number of a config is finite, got a NaN or an infinity')
     error = jsonschema.exceptions.best_match(
         jsonschema.Draft202012Validator(SCHEMA).iter_errors(config))
     if error is not None:

@@ -193,6 +193,11 @@ def test_the_pick_puts_an_elite_that_touched_a_wall_after_one_that_did_not():
     ({'fitness': {'adjustments': [1, 2]}}, 'adjustments'),
     ({'genome': {'time_range': [5, 1]}}, 'time_range'),
     ({'backend': 'gpu'}, 'backend'),
+    ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),
+    ({'fitness': {'adjustments': [20, 6, 50, 15, float('inf'), 10]}},
+     'fitness.adjustments.4: every number'),
+    ({'ros': {'episode_timeout': float('-inf')}}, 'ros.episode_timeout: every number'),
+    ({'world': {'friction': float('nan')}}, 'world.friction: every number'),
 ])
 def test_bad_configs_name_the_key(change, words):
     with pytest.raises(ConfigError, match=words):
