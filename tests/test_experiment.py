@@ -190,7 +190,7 @@ def test_a_showcase_that_is_not_an_evolving_arm_is_one_line(tmp_path):
 
 
 @pytest.mark.parametrize('name, message', [('nope.yaml', 'no shipped evolve config'),
-                                           ('../evolve.yaml', 'file name only')])
+                                           ('../evolve.yaml', 'arms.a.config')])
 def test_an_arm_naming_a_config_that_is_not_shipped_is_one_line(tmp_path, name, message):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('name: x\nseeds: [0]\nheld_out: {seed: 1, episodes: 1, steps: 1}\n'

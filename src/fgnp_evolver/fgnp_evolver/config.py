@@ -165,6 +165,19 @@ class _NoAliasLoader(yaml.SafeLoader):
                 event.start_mark)
         return super().compose_node(parent, index)
 
+    def construct_mapping(self, node, deep=False):
+        """Refuse a key given twice (YAML would keep the last one silently)."""
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if not isinstance(key, (str, int, float, bool)):
+                continue  # an unhashable key: the schema refuses it with a clear message
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f'the key {key!r:.60} is given twice', key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
 
 def read_yaml_mapping(path, limit=1024 * 1024):
     """Read a YAML file of at most `limit` bytes, safely and without aliases; a mapping."""
@@ -174,10 +187,18 @@ def read_yaml_mapping(path, limit=1024 * 1024):
     except UnicodeDecodeError as error:
         raise ConfigError(f'{path}: not UTF-8 text: {error}') from None
     except yaml.YAMLError as error:
-        raise ConfigError(f'{path}: not valid YAML: {error}') from None
+        raise ConfigError(f'{path}: not valid YAML: {_yaml_problem(error)}') from None
     if not isinstance(document, dict):
         raise ConfigError(f'{path}: a config is a mapping of keys to values')
     return document
+
+
+def _yaml_problem(error):
+    # One line: the problem and where (PyYAML's own message quotes the text over lines).
+    problem = getattr(error, 'problem', None) or str(error).splitlines()[0]
+    mark = getattr(error, 'problem_mark', None)
+    where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark is not None else ''
+    return f'{problem}{where}'
 
 
 def base_defaults():

@@ -23,7 +23,6 @@ import shutil
 
 from fgnp_controller import genome as genomes
 from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atomic
-import yaml
 
 from . import baselines
 from .config import (ConfigError, default_config_path, load_config, merge, overlay,
@@ -39,45 +38,94 @@ from .run_directory import (history_without_time, load_checkpoint, prepare,
 KINDS = ('evolve', 'fuzzy_rl_only', 'rules')
 
 
+_NAME = {'type': 'string', 'pattern': '^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$'}
+_FILE = {'type': 'string', 'pattern': r'^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}\.yaml$'}
+_SEED = {'type': 'integer', 'minimum': 0, 'maximum': 2 ** 63 - 1}
+EXPERIMENT_SCHEMA = {
+    'type': 'object', 'additionalProperties': False,
+    'required': ['name', 'seeds', 'held_out', 'arms'],
+    'properties': {
+        'name': _NAME,
+        'seeds': {'type': 'array', 'items': _SEED, 'minItems': 1, 'maxItems': 1000,
+                  'uniqueItems': True},
+        'evolve': {'type': 'object'},
+        'held_out': {'type': 'object', 'additionalProperties': False,
+                     'required': ['seed', 'episodes', 'steps'], 'properties': {
+                         'seed': _SEED,
+                         'episodes': {'type': 'integer', 'minimum': 1, 'maximum': 10000},
+                         'steps': {'type': 'integer', 'minimum': 1, 'maximum': 100000},
+                         'learn': {'type': 'boolean'},
+                         'epsilon': {'type': 'number', 'minimum': 0, 'maximum': 1}}},
+        'showcase': _NAME,
+        'arms': {'type': 'object', 'minProperties': 1, 'maxProperties': 100,
+                 'propertyNames': _NAME, 'additionalProperties': {
+                     'type': 'object', 'additionalProperties': False, 'required': ['kind'],
+                     'properties': {'kind': {'enum': list(KINDS)}, 'genome': _FILE,
+                                    'config': _FILE}}},
+    },
+}
+
+
 def load_experiment(path):
-    """Read and check an experiment config (safe YAML); raise ConfigError."""
+    """
+    Read and check an experiment config and every file it names; raise ConfigError.
+
+    Safe, bounded, alias-free YAML without duplicate keys, a schema (names that are plain
+    file names, unique seeds, bounded episode counts), then every evolving arm's run config
+    for every seed is built and checked, before any arm runs.
+    """
+    import jsonschema
+    from fgnp_controller.jsonio import schema_message
     config = read_yaml_mapping(path)
-    for key in ('name', 'seeds', 'held_out', 'arms'):
-        if key not in config:
-            raise ConfigError(f'{path}: missing {key}')
-    seeds = config['seeds']
-    if not isinstance(seeds, list) or not seeds or not all(
-            isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds):
-        raise ConfigError(f'{path}: seeds must be a list of non-negative integers')
-    if not isinstance(config['arms'], dict) or not config['arms']:
-        raise ConfigError(f'{path}: arms must name at least one arm')
+    error = jsonschema.exceptions.best_match(
+        jsonschema.Draft202012Validator(EXPERIMENT_SCHEMA).iter_errors(config))
+    if error is not None:
+        where = '.'.join(str(p) for p in error.absolute_path) or '(top level)'
+        raise ConfigError(f'{path}: {where}: {schema_message(error)}')
     for name, arm in config['arms'].items():
-        if not isinstance(arm, dict) or arm.get('kind') not in KINDS:
-            raise ConfigError(f'{path}: arms.{name}.kind must be one of {", ".join(KINDS)}')
         if arm['kind'] == 'evolve' and 'genome' not in arm and 'config' not in arm:
             raise ConfigError(f'{path}: arms.{name}: an evolving arm names a genome or a '
                               'config')
+        if arm['kind'] != 'evolve' and ('genome' in arm or 'config' in arm):
+            raise ConfigError(f"{path}: arms.{name}: a {arm['kind']} arm takes no genome "
+                              'or config')
         if 'config' in arm and not os.path.isfile(shipped_config_path(arm['config'])):
             raise ConfigError(f'{path}: arms.{name}.config: no shipped evolve config '
                               f"{arm['config']!r} in {os.path.dirname(default_config_path())}")
-    held = config['held_out']
-    for key in ('seed', 'episodes', 'steps'):
-        if not isinstance(held.get(key), int) or held[key] < (0 if key == 'seed' else 1):
-            raise ConfigError(f'{path}: held_out.{key} must be a positive integer')
-    if not isinstance(config.get('evolve', {}), dict):
-        raise ConfigError(f'{path}: evolve must be a mapping of evolve.yaml keys')
     evolving = [name for name, arm in config['arms'].items() if arm['kind'] == 'evolve']
     if 'showcase' in config and config['showcase'] not in evolving:
         raise ConfigError(f'{path}: showcase must name an evolving arm '
                           f"({', '.join(evolving) or 'there is none'})")
+    for name in evolving:
+        for seed in config['seeds']:
+            try:
+                run_config(config, config['arms'][name], seed)
+            except ConfigError as error:
+                raise ConfigError(f'{path}: arms.{name}: {error}') from None
     return config
 
 
+GENOME_CONFIG_SCHEMA = {
+    'type': 'object', 'additionalProperties': False, 'required': ['instances'],
+    'properties': {'instances': {'type': 'object'}, 'time_range': {'type': 'array'},
+                   'fuzzy_rl_model': {'type': 'string'}},
+}
+
+
 def _genome_config(name):
+    # A shipped genome config of fgnp_controller (config/<name>), read like every config.
+    import jsonschema
     from ament_index_python.packages import get_package_share_directory
+    from fgnp_controller.jsonio import schema_message
     path = os.path.join(get_package_share_directory('fgnp_controller'), 'config', name)
-    with open(path) as stream:
-        return yaml.safe_load(stream)
+    if not os.path.isfile(path):
+        raise ConfigError(f'genome {name!r}: no shipped genome config in {os.path.dirname(path)}')
+    document = read_yaml_mapping(path)
+    error = jsonschema.exceptions.best_match(
+        jsonschema.Draft202012Validator(GENOME_CONFIG_SCHEMA).iter_errors(document))
+    if error is not None:
+        raise ConfigError(f'{path}: {schema_message(error)}')
+    return document
 
 
 def run_config(experiment, arm, seed):
