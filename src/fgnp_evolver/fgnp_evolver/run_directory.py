@@ -33,7 +33,7 @@ from fgnp_controller.jsonio import (JsonError, read_json, schema_message, write_
                                     write_text_atomic)
 import yaml
 
-from .config import config_hash, ConfigError, validate
+from .config import config_hash, ConfigError, read_yaml_mapping, validate
 from .evolution import (best_validation, chosen, EvolutionState, pick_episodes, Reporter,
                         validation_episodes)
 
@@ -140,6 +140,9 @@ def _state_problem(fields, config):
             genomes.validate(genome)
         except genomes.GenomeError as error:
             return f'{where}: {error}'
+    problem = _layout_problem(fields, config)
+    if problem:
+        return problem
     if config.get('optimizer', 'gnp') == 'cmaes':
         if len(fields.get('tells', [])) != fields['generation']:
             return (f"$.state.tells: {len(fields.get('tells', []))} fitness lists for "
@@ -149,6 +152,43 @@ def _state_problem(fields, config):
             resumed_strategy(config, EvolutionState(**fields))
         except ReplayError as error:
             return f'$.state.tells: {error}'
+    return None
+
+
+RESUME_MAY_CHANGE = ('generations', 'backend', 'workers', 'ros', 'cluster')
+
+
+def _settled(config):
+    # What a resume keeps: it may run longer, or elsewhere (commands.evolve.resolve).
+    return {k: v for k, v in config.items() if k not in RESUME_MAY_CHANGE}
+
+
+def _layout(genome):
+    return [(node['id'], node['type']) for node in genome['nodes']]
+
+
+def _layout_problem(fields, config):
+    # Algorithm 2 breeds node by node: every individual has the config's node set, in one
+    # layout. Tells belong to CMA-ES alone.
+    if config.get('optimizer', 'gnp') == 'cmaes':
+        return None
+    if fields.get('tells'):
+        return ("$.state.tells: a CMA-ES run's fitness lists, but the config's optimizer is "
+                'gnp (was $.config.optimizer edited?)')
+    population = fields['population']
+    first = _layout(population[0])
+    for k, genome in enumerate(population[1:], start=1):
+        if _layout(genome) != first:
+            return (f'$.state.population[{k}]: a layout of nodes other than '
+                    "$.state.population[0]'s")
+    counts = {}
+    for _, kind in first:
+        if kind != 'start':
+            counts[kind] = counts.get(kind, 0) + 1
+    wanted = {kind: n for kind, n in config['genome']['instances'].items() if n}
+    if counts != wanted:
+        return (f'$.state.population[0]: its node set {dict(sorted(counts.items()))} is not '
+                f"the config's genome.instances {dict(sorted(wanted.items()))}")
     return None
 
 
@@ -176,6 +216,14 @@ def load_checkpoint(directory):
         '$.state: not an object'
     if problem:
         raise RunDirectoryError(f'{path} is damaged: {problem}')
+    recorded = os.path.join(directory, 'config.yaml')
+    if os.path.isfile(recorded):
+        try:
+            if _settled(read_yaml_mapping(recorded)) != _settled(config):
+                raise RunDirectoryError(f"{path}: its config is not the run's {recorded} (one "
+                                        'of them was edited): resume refused')
+        except ConfigError as error:
+            raise RunDirectoryError(f'cannot resume: {error}') from None
     return config, EvolutionState(**fields)
 
 

@@ -343,12 +343,18 @@ def _damage(state, case):
         state['population'][3] = {'format': 'fgnp-genome', 'version': 1, 'nodes': []}
     elif case == 'unknown key':
         state['colour'] = 'red'
+    elif case == 'population of two layouts':
+        state['population'][2]['nodes'][1], state['population'][2]['nodes'][2] = \
+            state['population'][2]['nodes'][2], state['population'][2]['nodes'][1]
+    elif case == 'tells of CMA-ES':
+        state['tells'] = [[1.0] * 10, [2.0] * 10]
 
 
 @pytest.mark.parametrize('case', [
     'rng_state missing', 'rng_state of another generator', 'rng_state negative',
     'generation a string', 'population an object', 'history shorter', 'best a list',
-    'evaluations negative', 'elite without genome', 'individual not a genome', 'unknown key'])
+    'evaluations negative', 'elite without genome', 'individual not a genome', 'unknown key',
+    'population of two layouts', 'tells of CMA-ES'])
 def test_a_checkpoint_of_the_wrong_shape_is_refused_with_its_json_path(tmp_path, case):
     run(tmp_path, small_config(generations=2))
     path = tmp_path / 'checkpoint.json'
@@ -385,3 +391,24 @@ def test_the_configs_world_is_what_every_episode_is_played_and_scored_in(tmp_pat
     long_field = run(tmp_path / 'long', dict(config, generations=1))
     default = run(tmp_path / 'default', small_config(generations=1))
     assert long_field.history[0]['best_fitness'] != default.history[0]['best_fitness']
+
+
+def test_a_checkpoint_whose_config_was_edited_or_does_not_fit_is_refused(tmp_path):
+    run(tmp_path, small_config(generations=2))
+    path = tmp_path / 'checkpoint.json'
+    document = json.loads(path.read_text())
+    edited = json.loads(json.dumps(document))
+    edited['config']['mutation_probability'] = 0.3
+    path.write_text(json.dumps(edited))
+    with pytest.raises(RunDirectoryError, match="config is not the run's"):
+        load_checkpoint(tmp_path)
+    # Edited in both places alike: the population no longer fits the node set.
+    edited = json.loads(json.dumps(document))
+    edited['config']['genome']['instances']['speed'] += 1
+    path.write_text(json.dumps(edited))
+    (tmp_path / 'config.yaml').write_text(yaml.safe_dump(edited['config'], sort_keys=False))
+    with pytest.raises(RunDirectoryError, match='node set'):
+        load_checkpoint(tmp_path)
+    result = evolve_command('--resume', str(tmp_path), cwd=tmp_path)
+    assert result.returncode == 2 and 'Traceback' not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1

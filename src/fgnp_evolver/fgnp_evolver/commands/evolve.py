@@ -18,7 +18,8 @@ from ..config import ConfigError, load_config, merge, validate
 from ..evaluation import BackendError
 from ..evolution import evolve, held_out_test
 from ..run_directory import (best_genome, load_checkpoint, prepare, ProgressReporter,
-                             RunDirectoryError, RunDirectoryReporter, write_test_report)
+                             RESUME_MAY_CHANGE, RunDirectoryError, RunDirectoryReporter,
+                             write_test_report)
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 OVERRIDES = ('generations', 'population', 'episodes', 'steps', 'seed', 'backend', 'workers')
@@ -60,8 +61,7 @@ def resolve(args):
     if args.resume:
         config, state = load_checkpoint(args.resume)
         # A resumed run keeps its config; it may only run longer, or elsewhere.
-        allowed = {k: v for k, v in overrides.items()
-                   if k in ('generations', 'backend', 'workers', 'ros', 'cluster')}
+        allowed = {k: v for k, v in overrides.items() if k in RESUME_MAY_CHANGE}
         return validate(merge(config, allowed), 'the resumed config'), state, args.resume
     config = validate(merge(load_config(args.config), overrides), 'the config')
     out = args.out or os.path.join(
