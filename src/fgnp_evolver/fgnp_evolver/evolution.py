@@ -177,12 +177,12 @@ def final_pick(config, state, evaluator):
              'pick_fitness': score.fitness, 'pick_wall_contacts': score.wall_contacts,
              'pick_mean_distance': score.mean_distance, 'pick_wall_share': score.wall_share}
             for k, (f, score) in enumerate(zip(state.finalists, scores))]
-    chosen = max(range(len(rows)), key=lambda k: (
+    winner = max(range(len(rows)), key=lambda k: (
         rows[k]['pick_wall_contacts'] == 0, rows[k]['pick_fitness'], -k))
     for k, row in enumerate(rows):
-        row['picked'] = k == chosen
+        row['picked'] = k == winner
     state.pick = rows
-    state.picked = dict(state.finalists[chosen], pick=rows[chosen])
+    state.picked = dict(state.finalists[winner], pick=rows[winner])
     return state
 
 
@@ -238,11 +238,11 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
             candidates = [{'genome': population[order[0]], 'generation': g,
                            'validation': top.fitness,
                            'validation_wall_contacts': top.wall_contacts, **score_dict(top)}]
-        chosen = max(range(len(candidates)), key=lambda k: (pick_key(candidates[k]), -k))
-        chosen = candidates[chosen]
+        first = max(range(len(candidates)), key=lambda k: (pick_key(candidates[k]), -k))
+        first = candidates[first]
         state.finalists = _keep_finalists(state.finalists, candidates, finalists)
-        if state.best is None or pick_key(chosen) > pick_key(state.best):
-            state.best = chosen
+        if state.best is None or pick_key(first) > pick_key(state.best):
+            state.best = first
             state.stagnant = 0
         else:
             state.stagnant += 1
@@ -251,8 +251,8 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
                'mean_fitness': float(np.mean(fitnesses)), 'std_fitness': float(np.std(fitnesses)),
                'best_ever_fitness': max(top.fitness, state.history[-1]['best_ever_fitness'])
                if state.history else top.fitness,
-               'validation_fitness': chosen['validation'],
-               'validation_wall_contacts': chosen['validation_wall_contacts'],
+               'validation_fitness': first['validation'],
+               'validation_wall_contacts': first['validation_wall_contacts'],
                'best_validation_fitness': best_validation(state.best),
                'best_validation_wall_contacts': state.best['validation_wall_contacts'],
                'evaluations': state.evaluations,
