@@ -15,7 +15,7 @@ controllers:
   fuzzy_rl_only: {kind: fuzzy_rl_only}     # arm (c)
   rules: {kind: rules}                     # arm (d)
   gnp_fuzzy_rl: {kind: arm, arm: gnp_fuzzy_rl, results: results/paper}       # (a)
-  gnp_learned: {kind: arm, arm: gnp_learned, results: results/paper}
+  # gnp_learned: {kind: arm, arm: gnp_learned, results: results/paper}  (once it has runs)
   gnp_orbit: {kind: arm, arm: gnp_orbit, results: results/paper}
 variants:
   default: {}
