@@ -126,6 +126,35 @@ def test_the_orbit_variant_evolves_the_paper_nodes_with_its_own_added(results):
         assert 'ball_distance' not in paper['judgement_sets']
 
 
+def test_the_learned_arm_evolves_the_paper_nodes_with_the_learned_ones(results):
+    where, _ = results
+    for seed in (0, 1):
+        best = genomes.load(where / 'results' / 'gnp_learned' / f'seed_{seed}' / 'best.json')
+        assert {'approach_ball', 'hold_ball', 'escape_wall', 'wall_distance', 'fuzzy_rl'} <= \
+            {node['type'] for node in best['nodes']}
+        assert 'orbit' not in {node['type'] for node in best['nodes']}
+        # The arm's own fuzzy sets of the ball distance (config/evolve_learned.yaml).
+        assert best['judgement_sets']['ball_distance'][0]['points'] == [0.30, 0.30, 0.31]
+
+
+def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):
+    import shutil
+    where, _ = results
+    out, work = tmp_path / 'results', tmp_path / 'work'
+    shutil.copytree(where / 'results', out)
+    shutil.copytree(where / 'work', work)
+    old = out / 'gnp_orbit' / 'seed_1' / 'held_out.json'
+    document = json.loads(old.read_text())
+    del document['pick']
+    old.write_text(json.dumps(document))
+    before = digests(out / 'gnp_fuzzy_rl')
+    result = experiment(out, work, tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert 'gnp_orbit seed 1: done under an older protocol' in result.stdout
+    assert 'pick' in json.loads(old.read_text())
+    assert digests(out / 'gnp_fuzzy_rl') == before
+
+
 def test_arm_e_evolves_networks_and_is_tested_against_arm_a(results):
     where, _ = results
     out = where / 'results'

@@ -14,7 +14,8 @@ hand-written rules) play the same episodes. Writes a results directory of small 
                                  first evolving arm)
 
 The work directories (checkpoints) live under `runs/experiments/<name>`; rerunning the
-command skips finished runs and resumes unfinished ones. No file in the results directory
+command skips finished runs and resumes unfinished ones (a run finished under an older
+protocol, whose held_out.json has no `pick`, is run again). No file in the results directory
 holds a wall-clock time, so the same seeds regenerate it identically.
 """
 
@@ -191,8 +192,13 @@ class Experiment:
         out = os.path.join(self.results, name, f'seed_{seed}')
         summary_path = os.path.join(out, 'held_out.json')
         if os.path.isfile(summary_path):
-            self.progress(f'[{index}/{total}] {name} seed {seed}: done before')
-            return read_json(summary_path)
+            done = read_json(summary_path)
+            if 'pick' in done:
+                self.progress(f'[{index}/{total}] {name} seed {seed}: done before')
+                return done
+            # Finished before best.json was picked on its own episodes: run it again.
+            self.progress(f'[{index}/{total}] {name} seed {seed}: done under an older '
+                          'protocol (no pick), running it again')
         config = run_config(self.config, arm, seed)
         work = os.path.join(self.work, name, f'seed_{seed}')
         state = None
