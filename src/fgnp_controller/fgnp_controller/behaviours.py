@@ -26,7 +26,7 @@ hold_ball       |angle|, distance      speed, turn rate     +0.4 within 10 cm at
                                                             band; ends -3 on touching the
                                                             ball or a wall, or beyond 60 cm
 escape_wall     |angle_from_wall|,     speed, turn rate     -0.2 a decision, -1 more in the
-                distance_to_wall       (mirrored by side)   15 cm band; ends facing away 17
+                distance_to_wall       (mirrored by side)   15 cm band; ends facing away 20
                                                             cm or more out, -20 on contact
 ==============  =====================  ===================  ==============================
 
