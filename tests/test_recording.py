@@ -227,3 +227,18 @@ def test_nothing_the_graph_names_is_imported_unless_it_is_an_interface(type_name
         message_class(type_name)
     assert 'antigravity' not in set(sys.modules) - before
     assert message_class('geometry_msgs/msg/Twist') is Twist
+
+
+def test_a_bag_of_in_process_episodes_starts_its_clock_as_the_simulator_does(tmp_path):
+    # evolve --record-best and the showcase bag: /clock never says 0.0 (the live simulator
+    # publishes from step 1 on) and only goes forward, across episodes too.
+    from fgnp_evolver.baselines import fuzzy_rl_only_genome
+    from fgnp_evolver.evaluation import EvaluationSettings, Episode
+    from fgnp_evolver.recording import record_episodes
+    episodes = [Episode(3, 4, 20), Episode(5, 6, 20)]
+    record_episodes(tmp_path / 'bag', fuzzy_rl_only_genome(), episodes, EvaluationSettings())
+    for reader in (read_with_rosbags, read_with_mcap):
+        messages = reader(tmp_path / 'bag', '/clock')
+        clocks = [c.clock.sec * 10**9 + c.clock.nanosec for c in messages]
+        assert len(clocks) == 2 * 21 - 1 and clocks[0] > 0
+        assert all(b > a for a, b in zip(clocks, clocks[1:]))

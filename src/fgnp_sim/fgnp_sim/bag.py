@@ -142,7 +142,10 @@ def write_episode(bag, states, control_period, active_nodes=None, namespace='/',
                                     ('ball/pose', (s.ball_x, s.ball_y, 0.0))):
             pose = _pose_stamped(types, header, x, y, theta)
             bag.write(_topic(namespace, name), stamp_ns, pose)
-        bag.write('/clock', stamp_ns, msg['/clock'](clock=stamp))
+        if stamp_ns > 0:
+            # As the live simulator: time 0 means "not set yet" to a node on sim time, so
+            # /clock starts with step 1.
+            bag.write('/clock', stamp_ns, msg['/clock'](clock=stamp))
         if index + 1 < len(states):
             nxt = states[index + 1]
             # The command answering this state is the one applied in the next step.
