@@ -3,7 +3,7 @@
 # builds the colcon workspace first; both steps are quick when nothing changed.
 SHELL := /bin/bash
 ENV := source scripts/env.sh
-COLCON_BUILD := colcon build --symlink-install --event-handlers console_direct- \
+COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
 .PHONY: all setup build evolve evolve-paper evolve-learned models sensitivity experiment test fuzz \

@@ -31,3 +31,10 @@ python3-cma-pip:
   ubuntu:
     pip:
       packages: [cma]
+python3-mcap-pip:
+  debian:
+    pip:
+      packages: [mcap]
+  ubuntu:
+    pip:
+      packages: [mcap]

@@ -12,4 +12,13 @@ fi
 if [ -f "$_fgnp_repo/install/local_setup.bash" ]; then
   . "$_fgnp_repo/install/local_setup.bash"
 fi
-unset _fgnp_repo
+# The workspace's tf2_msgs (src/tf2_msgs_fallback) only where no installed prefix has one.
+FGNP_COLCON_ARGS=
+for _fgnp_prefix in ${AMENT_PREFIX_PATH//:/ }; do
+  case "$_fgnp_prefix" in "$_fgnp_repo/install"*) continue ;; esac
+  if [ -f "$_fgnp_prefix/share/tf2_msgs/package.xml" ]; then
+    FGNP_COLCON_ARGS="--packages-ignore tf2_msgs"
+  fi
+done
+export FGNP_COLCON_ARGS
+unset _fgnp_repo _fgnp_prefix

@@ -14,7 +14,7 @@ export PYTHONDONTWRITEBYTECODE=1
 
 echo "== colcon test (packages) =="
 rm -f build/*/pytest.xml build/system_tests/pytest.xml
-colcon test --executor sequential --event-handlers console_direct- \
+colcon test $FGNP_COLCON_ARGS --executor sequential --event-handlers console_direct- \
   --pytest-args -p no:cacheprovider
 colcon test-result --verbose
 colcon_status=$?

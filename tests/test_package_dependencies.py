@@ -13,17 +13,18 @@ PACKAGES = ('fgnp_sim', 'fgnp_controller', 'fgnp_evolver')
 # Python module -> rosdep key (Debian's python3-* packages, or the pip keys of rosdep/).
 ROSDEP_KEYS = {
     'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'jsonschema': 'python3-jsonschema',
+    'fastjsonschema': 'python3-fastjsonschema',
     'tqdm': 'python3-tqdm', 'matplotlib': 'python3-matplotlib',
     'networkx': 'python3-networkx', 'scipy': 'python3-scipy', 'PIL': 'python3-pil',
     'pytest': 'python3-pytest', 'pymunk': 'python3-pymunk-pip',
     'rosbags': 'python3-rosbags-pip', 'foxglove': 'python3-foxglove-sdk-pip',
-    'cma': 'python3-cma-pip',
+    'cma': 'python3-cma-pip', 'mcap': 'python3-mcap-pip',
 }
 # Imported only inside `except ImportError`, with the way to install it in the message.
 OPTIONAL = {'dask'}
 # ROS packages whose Python module has the package's name.
 ROS_PACKAGES = {'rclpy', 'rcl_interfaces', 'geometry_msgs', 'std_msgs', 'rosgraph_msgs',
-                'nav_msgs', 'visualization_msgs',
+                'nav_msgs', 'visualization_msgs', 'tf2_msgs',
                 'ament_index_python', 'ament_flake8', 'ament_pep257', 'fgnp_msgs',
                 'fgnp_sim', 'fgnp_controller', 'fgnp_evolver'}
 

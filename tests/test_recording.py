@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 import signal
 
-from conftest import wait_for
+from conftest import REPO, wait_for
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
 from geometry_msgs.msg import Twist
@@ -138,14 +138,18 @@ def test_the_mcap_file_has_the_ros2_profile_and_schemas(ros, processes, tmp_path
     assert summary.statistics.message_count == 1
 
 
+def stamp_ns(stamp):
+    return stamp.sec * 10 ** 9 + stamp.nanosec
+
+
 def test_controller_run_with_record_records_its_namespace(ros, processes, tmp_path):
     from ament_index_python.packages import get_package_share_directory
     node, executor = ros
     genome = os.path.join(get_package_share_directory('fgnp_controller'), 'examples',
                           'example_pursuit_avoid.json')
     bag = tmp_path / 'run_bag'
-    # A one-step start-up episode: the controller picks it up (the simulator repeats its
-    # step 0 to each new subscriber) and is done with it before the recorded ones.
+    # A one-step start-up episode: the controller picks it up as a late joiner and is done
+    # with it before the episodes the test starts.
     sim = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
                           '__ns:=/rec3', '-p', 'mode:=lockstep', '-p', 'publish_clock:=false',
                           '-p', 'max_steps:=1')
@@ -161,8 +165,6 @@ def test_controller_run_with_record_records_its_namespace(ros, processes, tmp_pa
     def spin(timeout):
         executor.spin_once(timeout_sec=timeout)
     wait_for(client.service_is_ready, 'the simulator', spin)
-    # The recorder subscribes once the topics appear: wait until it listens to world_state.
-    wait_for(lambda: node.count_subscribers('/rec3/world_state') >= 3, 'the recorder', spin)
     wait_for(lambda: node.count_subscribers('/rec3/controller/active_node') >= 1,
              'the recorder on active_node', spin)
     future = client.call_async(ResetEpisode.Request(episode=1, seed=2, max_steps=90))
@@ -175,11 +177,57 @@ def test_controller_run_with_record_records_its_namespace(ros, processes, tmp_pa
     processes.stop(sim)
     assert future.done()
     states = read_with_rosbags(bag, '/rec3/world_state')
-    assert [s.step for s in states if s.episode == 1] == list(range(91))
-    assert len(read_with_mcap(bag, '/rec3/cmd_vel')) >= 90
+    # Every state from the first the controller acted on (the start-up episode's step 0),
+    # each once, stamps strictly increasing across the resets.
+    assert [(s.episode, s.step) for s in states] == \
+        [(0, 0), (0, 1)] + [(1, k) for k in range(91)] + [(2, k) for k in range(6)]
+    stamps = [stamp_ns(s.header.stamp) for s in states]
+    assert all(a < b for a, b in zip(stamps, stamps[1:]))
+    # One command per state that is not done, as the controller sent them.
+    assert len(read_with_mcap(bag, '/rec3/cmd_vel')) == sum(not s.done for s in states)
     active = [a for a in read_with_rosbags(bag, '/rec3/controller/active_node')
               if a.episode == 1]
     assert len(active) == 90 and {a.node_type for a in active} >= {'fuzzy_rl'}
+
+
+def test_run_record_beside_a_running_simulator_holds_every_state_it_answered(
+        ros, processes, tmp_path):
+    # The simulator runs (realtime, its own start-up episode) before the controller starts
+    # recording: the bag has each state the controller answered, once, before its command.
+    bag = tmp_path / 'late_bag'
+    sim = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
+                          '__ns:=/rec4', '-p', 'max_steps:=0')
+    node, executor = ros
+    states = []
+    node.create_subscription(WorldState, '/rec4/world_state', states.append,
+                             QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+
+    def spin(timeout):
+        executor.spin_once(timeout_sec=timeout)
+    wait_for(lambda: len(states) > 30, 'the running simulator', spin)
+    controller = processes.start(
+        'ros2', 'run', 'fgnp_controller', 'run', '--genome',
+        os.path.join(REPO, 'results', 'paper', 'best.json'), '--record', str(bag),
+        '--ros-args', '-r', '__ns:=/rec4')
+    wait_for(lambda: any(s.command.linear.x != 0.0 for s in states[-5:]),
+             'the controller driving', spin, timeout=60)
+    count = len(states)
+    wait_for(lambda: len(states) > count + 120, 'two more seconds of steps', spin)
+    code, _, err = processes.stop(controller, signal.SIGINT)
+    assert code == 0, err
+    processes.stop(sim)
+    recorded = read_with_rosbags(bag, '/rec4/world_state')
+    commands = read_with_mcap(bag, '/rec4/cmd_vel')
+    keys = [(s.episode, s.step) for s in recorded]
+    assert len(keys) == len(set(keys)) and len(keys) > 100
+    assert keys == sorted(keys) and recorded[0].step > 0  # joined a running episode
+    # A command per state, but those answered before the simulator's cmd_vel subscription
+    # was matched (each replaced by the next, the one held for it).
+    assert len(recorded) - 60 <= len(commands) <= len(recorded)
+    with AnyReader([Path(bag)]) as reader:
+        order = [c.topic for c, _, _ in reader.messages()
+                 if c.topic in ('/rec4/world_state', '/rec4/cmd_vel')]
+    assert order[0] == '/rec4/world_state'
 
 
 @pytest.mark.parametrize('environment', ['env.sh', 'venv and install/setup.bash'])
@@ -213,6 +261,45 @@ def test_the_default_topics_are_recorded_in_both_usual_environments(ros, process
     assert 'not recording' not in err
     assert [t.linear.x for t in read_with_rosbags(bag, f'{ns}/cmd_vel')] == \
         [float(k) for k in range(10)]
+
+
+def test_a_killed_recording_is_recovered_losing_at_most_the_last_second(
+        ros, processes, tmp_path):
+    import subprocess
+    import time
+    node, executor = ros
+    bag = tmp_path / 'killed_bag'
+    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
+                               'cmd_vel', '--ros-args', '-r', '__ns:=/rec_kill')
+    commands = node.create_publisher(Twist, '/rec_kill/cmd_vel', QoSProfile(
+        depth=1000, reliability=ReliabilityPolicy.RELIABLE))
+
+    def spin(timeout):
+        executor.spin_once(timeout_sec=timeout)
+    wait_for(lambda: commands.get_subscription_count(), 'the recorder on cmd_vel', spin)
+    sent = []  # (monotonic time, value)
+    command = Twist()
+    while len(sent) < 400:  # 4 s at 100 Hz, then the kill in the middle of the stream
+        command.linear.x = float(len(sent))
+        commands.publish(command)
+        sent.append((time.monotonic(), command.linear.x))
+        spin(0.01)
+    recorder.send_signal(signal.SIGKILL)
+    killed_at = time.monotonic()
+    recorder.wait()
+    assert not (bag / 'metadata.yaml').exists()  # what a killed recorder leaves
+    result = subprocess.run(['ros2', 'run', 'fgnp_sim', 'recover', str(bag)],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert 'recovered' in result.stdout
+    by_rosbags = [t.linear.x for t in read_with_rosbags(bag, '/rec_kill/cmd_vel')]
+    by_mcap = [t.linear.x for t in read_with_mcap(bag, '/rec_kill/cmd_vel')]
+    assert by_rosbags == by_mcap == [float(k) for k in range(len(by_rosbags))]
+    older = [value for at, value in sent if at < killed_at - 1.0]
+    assert len(by_rosbags) >= len(older)  # only the last second may be lost
+    again = subprocess.run(['ros2', 'run', 'fgnp_sim', 'recover', str(bag)],
+                           capture_output=True, text=True, timeout=120)
+    assert again.returncode == 2 and 'nothing to do' in again.stderr
 
 
 @pytest.mark.parametrize('type_name, words', [

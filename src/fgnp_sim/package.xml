@@ -15,13 +15,16 @@
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
-  <!-- pymunk and foxglove-sdk (the live view) have no Debian/Ubuntu package: their pip keys
+  <!-- pymunk, mcap (bag recovery) and foxglove-sdk (the live view) have no Debian/Ubuntu
+       package: their pip keys
        are in rosdep/fgnp.yaml at the repository root (rosbags' key is rosdep's own). -->
   <exec_depend>python3-pymunk-pip</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>

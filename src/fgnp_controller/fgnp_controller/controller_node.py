@@ -3,16 +3,21 @@ The `controller` node: a GNP individual driving the simulator over ROS.
 
 `ros2 run fgnp_controller run --genome best.json [--epsilon E] [--no-learn] [--seed S]`
 
-Subscribes `world_state`, publishes `cmd_vel`: exactly one command for each state that is not
-`done` (so it drives a lockstep simulator, and follows a realtime one). Publishes
-`~/active_node` at every step. Service `~/load_genome` swaps the genome between episodes.
+Subscribes `world_state`, publishes `cmd_vel` (Twist, or TwistStamped with
+`use_stamped_velocity`, as the simulator's parameter of that name): exactly one command for
+each state that is not `done` (so it drives a lockstep simulator, and follows a realtime one);
+a command made before the simulator's subscription is matched waits for it, so a start at the
+same instant never stalls. Publishes `~/active_node` at every step. Service `~/load_genome`
+swaps the genome between episodes.
 
 Started with a genome (`--genome`) and `auto_reset` on (the default) it also plays episode
 after episode on its own: when an episode is done, or when no state has come for
 `idle_reset` s while `sim/reset` is there, it asks the simulator for the next episode
 (`episode_steps` steps, placement seed drawn from `seed` and the episode number). Without a
 start-up genome (the evolver's worker pairs), or with `auto_reset:=false` (a program that
-runs the episodes itself), it never resets.
+runs the episodes itself), it never resets. The reset service is `sim/reset`: for a simulator
+named otherwise (`-r __node:=field_sim`) remap it (`-r sim/reset:=field_sim/reset`); when none
+answers, the node says so in one line.
 """
 
 import argparse
@@ -26,10 +31,11 @@ from fgnp_sim.parameters import Setting, world_setting
 from fgnp_sim.recorder import Recorder
 from fgnp_sim.ros_main import spin_node
 from fgnp_sim.ros_parameters import applying_callback, declare_settings, validating_callback
-from fgnp_sim.ros_qos import command_qos, world_state_qos
-from geometry_msgs.msg import Twist
+from fgnp_sim.ros_qos import command_qos, world_state_publisher_qos, world_state_qos
+from fgnp_sim.ros_velocity import VELOCITY_TYPES, watch_velocity_types
 import numpy as np
 from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 import rclpy.utilities
@@ -63,6 +69,8 @@ SETTINGS = (
             'sim/reset for.', low=1, high=2 ** 31 - 1, integer=True),
     Setting('idle_reset', 2.0, 's', 'With a start-up genome: ask for an episode when no state '
             'has come for this long.', low=0.1, high=3600.0),
+    Setting('use_stamped_velocity', False, '', 'cmd_vel is geometry_msgs/TwistStamped (as the '
+            "simulator's parameter of that name), not Twist.", read_only=True),
 )
 
 
@@ -93,27 +101,50 @@ class ControllerNode(Node):
             document = genomes.load(self.settings['genome'])
             self.program = self._build(document, self.settings['learn'],
                                        self.settings['epsilon'])
-        self.cmd_pub = self.create_publisher(Twist, 'cmd_vel', command_qos())
+        self.stamped = self.settings['use_stamped_velocity']
+        command_type = VELOCITY_TYPES[self.stamped][0]
+        # A command sent before the simulator's subscription is matched is lost, and a
+        # lockstep simulator would wait for it for ever: until a reader is matched the
+        # command waits (`held`) and goes out when one is.
+        self.cmd_readers = 0
+        self.held = None
+        self.cmd_pub = self.create_publisher(
+            command_type, 'cmd_vel', command_qos(),
+            event_callbacks=PublisherEventCallbacks(matched=self._on_cmd_matched))
         self.active_pub = self.create_publisher(ActiveNode, '~/active_node', 100)
-        self.create_subscription(WorldState, 'world_state', self._on_state, world_state_qos())
+        self.create_subscription(WorldState, 'world_state', self._on_state,
+                                 world_state_qos(late_join=True))
         self.create_service(LoadGenome, '~/load_genome', self._on_load_genome)
         self.reset_client = None
         if self.program is not None and self.settings['auto_reset']:
             self.reset_client = self.create_client(ResetEpisode, 'sim/reset')
             self.reset_pending = False
+            self.said_no_reset = False
             # Idle time on the steady clock: with use_sim_time a stopped simulator also
             # stops /clock.
             self.steady = Clock(clock_type=ClockType.STEADY_TIME)
             self.last_state_time = self.steady.now()
             self.create_timer(0.25, self._on_idle_timer, clock=self.steady)
-        self._cmd = Twist()
+        self._cmd = command_type()
+        self._twist = self._cmd.twist if self.stamped else self._cmd
+        if self.stamped:
+            self._cmd.header.frame_id = 'base_link'
         self._active = ActiveNode()
+        watch_velocity_types(self, self.stamped, self.get_subscriptions_info_by_topic,
+                             self.get_publishers_info_by_topic)
         self.recorder = None
         if self.settings['record']:
             if os.path.exists(self.settings['record']):
                 raise ValueError(f"{self.settings['record']} exists: a bag is never "
                                  'overwritten')
-            self.recorder = Recorder(self, self.settings['record'])
+            # The states it acts on and the commands it sends go into the bag from here, so
+            # the bag has them from the first (a subscription of the recorder's own would be
+            # matched later) and never twice.
+            self.recorder = Recorder(self, self.settings['record'], fed={
+                'world_state': ('fgnp_msgs/msg/WorldState', world_state_publisher_qos()),
+                'cmd_vel': (VELOCITY_TYPES[self.stamped][1], command_qos())})
+            self.state_topic = self.resolve_topic_name('world_state')
+            self.cmd_topic = self.resolve_topic_name('cmd_vel')
         if self.program is None:
             self.get_logger().info('no genome yet: waiting for ~/load_genome')
         else:
@@ -173,8 +204,17 @@ class ControllerNode(Node):
             self._request_episode(0 if self.episode is None else self.episode + 1)
 
     def _request_episode(self, episode):
-        if self.reset_pending or not self.reset_client.service_is_ready():
+        if self.reset_pending:
             return
+        if not self.reset_client.service_is_ready():
+            if not self.said_no_reset:
+                self.said_no_reset = True
+                self.get_logger().warning(
+                    f"no reset service at {self.resolve_service_name('sim/reset')}: no next "
+                    'episode until one answers (a simulator named otherwise: '
+                    '-r sim/reset:=<its name>/reset)')
+            return
+        self.said_no_reset = False
         seed = np.random.SeedSequence([self.settings['seed'], episode]).generate_state(
             1, dtype=np.uint64)[0]
         request = ResetEpisode.Request(episode=episode % 2 ** 32, seed=int(seed),
@@ -189,6 +229,23 @@ class ControllerNode(Node):
         if response is not None and not response.success:
             self.get_logger().warning(f'sim/reset refused: {response.message}',
                                       throttle_duration_sec=5.0)
+
+    # -- commands ----------------------------------------------------------------------------
+
+    def _on_cmd_matched(self, status):
+        self.cmd_readers = status.current_count
+        if self.cmd_readers > 0 and self.held is not None:
+            held, self.held = self.held, None
+            self._send(*held)
+
+    def _send(self, linear, angular, stamp):
+        self._twist.linear.x = linear
+        self._twist.angular.z = angular
+        if self.stamped:
+            self._cmd.header.stamp = stamp
+        self.cmd_pub.publish(self._cmd)
+        if self.recorder is not None:
+            self.recorder.feed(self.cmd_topic, self._cmd)
 
     # -- stepping ----------------------------------------------------------------------------
 
@@ -212,6 +269,8 @@ class ControllerNode(Node):
         elif msg.step <= self.last_step:
             return  # answered already, or a stale state
         self.last_step = msg.step
+        if self.recorder is not None:
+            self.recorder.feed(self.state_topic, msg)
         observation = observe(msg.robot.x, msg.robot.y, msg.robot.theta, msg.ball.x,
                               msg.ball.y, self.half_length, self.half_width)
         if msg.done:
@@ -221,9 +280,10 @@ class ControllerNode(Node):
                 self._request_episode(msg.episode + 1)
             return
         linear, angular = program.step(observation)
-        self._cmd.linear.x = linear
-        self._cmd.angular.z = angular
-        self.cmd_pub.publish(self._cmd)
+        if self.cmd_readers > 0:
+            self._send(linear, angular, msg.header.stamp)
+        else:
+            self.held = (linear, angular, msg.header.stamp)
         if not self.active_pub.get_subscription_count():
             return  # ~/active_node is for debugging and pictures: skip it when unheard
         active = self._active

@@ -6,19 +6,29 @@ rosbag2 bags with MCAP storage, written with rosbags (pure Python, no ROS needed
 serialises itself (from an episode run in process). `write_episode` turns core `State`s into
 the topics a live run publishes, so an evolved individual's test episode can be recorded
 without DDS and looks the same in `ros2 bag play`, Foxglove or the plotting tools.
+
+Crash safety: the writer puts what it has on disk as a whole MCAP chunk at least every
+FLUSH_PERIOD, so a recorder killed with SIGKILL (no metadata.yaml, no MCAP summary) loses at
+most that much, and `recover` (`ros2 run fgnp_sim recover BAG`) rebuilds such a bag in place
+into one that rosbags and mcap's indexed reader both open.
 """
 
 import glob
 import math
 import os
+import shutil
+import struct
+import time
 
 from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
                                 QosReliability, QosTime)
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.metadata import parse_qos
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
 _INTERFACE_PACKAGES = ('fgnp_msgs',)
 _NEVER = QosTime(sec=0x7FFFFFFF, nsec=0xFFFFFFFF)
+FLUSH_PERIOD = 1.0  # s: the most of a recording that a killed recorder can lose
 
 
 def typestore():
@@ -49,14 +59,16 @@ def qos(reliable=True, transient_local=False, depth=10):
 class BagWriter:
     """A rosbag2 bag (metadata.yaml version 9 + .mcap, ros2 profile) being written."""
 
-    def __init__(self, path, store=None):
-        """Open a new bag directory at `path` (it must not exist)."""
+    def __init__(self, path, store=None, flush_period=FLUSH_PERIOD):
+        """Open a new bag directory at `path` (it must not exist); flush every flush_period s."""
         self.store = store or typestore()
         self.path = path
         self.writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
         self.connections = {}
         self.counts = {}
+        self.flush_period = flush_period
+        self.last_flush = time.monotonic()
 
     def add_topic(self, topic, msgtype, offered_qos=()):
         """Declare a topic of type `pkg/msg/Name` once; later calls return the same one."""
@@ -70,6 +82,20 @@ class BagWriter:
         """Write serialised CDR bytes on a declared topic at a time in ns."""
         self.writer.write(self.connections[topic], int(timestamp_ns), bytes(data))
         self.counts[topic] += 1
+        self.flush_if_due()
+
+    def flush_if_due(self):
+        """Put the messages so far on disk as a whole chunk, once flush_period has passed."""
+        now = time.monotonic()
+        if self.writer is None or now - self.last_flush < self.flush_period:
+            return
+        self.last_flush = now
+        # rosbags (pinned) keeps the open chunk in memory until it holds 1 MiB: closing it
+        # early is its own close_chunk, and a test kills a recorder to hold it to that.
+        storage = self.writer.storage
+        if storage.chunk.msgs:
+            storage.close_chunk()
+        storage.bio.flush()
 
     def write(self, topic, timestamp_ns, message):
         """Serialise a rosbags message object and write it."""
@@ -201,3 +227,75 @@ def read_episodes(path):
         record['states'].sort(key=lambda row: row[1])
         record['active'].sort()
     return episodes
+
+
+class RecoverError(ValueError):
+    """A bag that `recover` cannot rebuild (not a killed recording of this kind)."""
+
+
+def _records(path):
+    # Every whole record of a possibly truncated MCAP file, in order (a streaming read: the
+    # summary an indexed reader needs is what a killed writer never wrote).
+    from mcap.exceptions import McapError
+    from mcap.records import Channel, Message, Schema
+    from mcap.stream_reader import StreamReader
+    with open(path, 'rb') as stream:
+        reader = StreamReader(stream, skip_magic=False)
+        try:
+            for record in reader.records:
+                if isinstance(record, (Schema, Channel, Message)):
+                    yield record
+        except (McapError, struct.error, EOFError, ValueError):
+            return  # the cut: a record the writer had not finished
+
+
+def recover(path):
+    """
+    Rebuild a killed recording's bag in place; return {topic: messages recovered}.
+
+    The bag directory's one `.mcap` is read as far as it is whole, and a complete bag
+    (metadata.yaml, indexed MCAP with summary) with the same topics, types, offered QoS and
+    message times replaces it. A bag that is already complete is refused (nothing to do).
+    """
+    from mcap.records import Channel, Message, Schema
+    path = os.path.abspath(path)
+    if os.path.isfile(os.path.join(path, 'metadata.yaml')):
+        raise RecoverError(f'{path} has a metadata.yaml: it is a finished bag, nothing to do')
+    files = glob.glob(os.path.join(path, '*.mcap'))
+    if len(files) != 1:
+        raise RecoverError(f'{path} holds {len(files)} .mcap files, not one: not a bag '
+                           'recorded here')
+    schemas, channels, messages = {}, {}, []
+    for record in _records(files[0]):
+        if isinstance(record, Schema):
+            schemas[record.id] = record
+        elif isinstance(record, Channel):
+            channels[record.id] = record
+        elif isinstance(record, Message) and record.channel_id in channels:
+            messages.append(record)
+    store = typestore()
+    rebuilt = path.rstrip(os.sep) + '.recovering'
+    if os.path.exists(rebuilt):
+        shutil.rmtree(rebuilt)  # an earlier recover stopped halfway
+    with BagWriter(rebuilt, store, flush_period=math.inf) as bag:
+        topics = {}
+        for channel in channels.values():
+            msgtype = schemas[channel.schema_id].name
+            if msgtype not in store.types:
+                store.register(get_types_from_msg(
+                    schemas[channel.schema_id].data.decode(), msgtype))
+            offered = parse_qos(channel.metadata.get('offered_qos_profiles', '') or [])
+            bag.add_topic(channel.topic, msgtype, offered)
+            topics[channel.id] = channel.topic
+        for message in messages:
+            bag.write_raw(topics[message.channel_id], message.log_time, message.data)
+        counts = dict(bag.counts)
+    # The rebuilt bag takes the killed one's name and place, file by file.
+    made = f'{os.path.basename(rebuilt)}.mcap'
+    os.replace(os.path.join(rebuilt, made), files[0])
+    with open(os.path.join(rebuilt, 'metadata.yaml')) as stream:
+        metadata = stream.read().replace(made, os.path.basename(files[0]))
+    with open(os.path.join(path, 'metadata.yaml'), 'w') as stream:
+        stream.write(metadata)
+    shutil.rmtree(rebuilt)
+    return counts

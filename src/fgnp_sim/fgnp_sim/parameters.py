@@ -100,7 +100,10 @@ NODE_SETTINGS = (
             integer=True, read_only=True),
     Setting('seed', 0, '', 'Seed of the episode started at start-up.', low=0,
             high=2 ** 63 - 1, integer=True, read_only=True),
-    Setting('publish_clock', True, '', 'Publish the simulation time on /clock.'),
+    # The default is the root namespace's: a simulator in any other namespace defaults to
+    # false (`clock_setting`), so that of several side by side only one owns /clock.
+    Setting('publish_clock', True, '', 'Publish the simulation time on /clock (default: true '
+            'in the root namespace, false in any other).'),
     Setting('use_stamped_velocity', False, '', 'cmd_vel is geometry_msgs/TwistStamped (as '
             "Jazzy's diff_drive_controller speaks it), not Twist.", read_only=True),
     _num('command_timeout', 0.5, 's', 0.01, 60.0,
@@ -108,6 +111,12 @@ NODE_SETTINGS = (
 )
 
 SETTINGS = {s.name: s for s in WORLD_SETTINGS + NODE_SETTINGS}
+
+
+def node_settings(namespace):
+    """Return NODE_SETTINGS for a simulator in `namespace`: publish_clock only in the root."""
+    return tuple(replace(s, default=namespace == '/') if s.name == 'publish_clock' else s
+                 for s in NODE_SETTINGS)
 
 
 def world_setting(name, description, read_only=False):

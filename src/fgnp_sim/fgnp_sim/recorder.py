@@ -14,6 +14,7 @@ import os
 import re
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
 
 from .bag import BagWriter, qos
 
@@ -55,21 +56,29 @@ class Recorder:
     """Record `topics` (relative names resolve in the node's namespace) into a new bag."""
 
     def __init__(self, node, directory, topics=DEFAULT_TOPICS, poll_period=0.2,
-                 strict=False):
+                 strict=False, fed=None):
         """
         Open the bag and start looking for the topics.
 
         `strict` (topics asked for by name): a topic there at start-up whose type cannot be
         recorded raises RecorderError instead of being skipped with an error in the log.
+        `fed`: {topic: (type `pkg/msg/Name`, QoSProfile)} that the node hands over itself
+        (`feed`) instead of being subscribed: a node records the messages it acts on and
+        sends from the first, none lost while a subscription of its own is matched.
         """
         self.node = node
-        self.topics = [node.resolve_topic_name(t) for t in topics]
+        fed = {node.resolve_topic_name(t): spec for t, spec in (fed or {}).items()}
+        self.topics = [t for t in (node.resolve_topic_name(t) for t in topics) if t not in fed]
         self.strict = strict
         self.subscriptions = {}
         self.bag = None
         if strict:
             self._check_types()
         self.bag = BagWriter(directory)
+        for topic, (type_name, profile) in fed.items():
+            self.bag.add_topic(topic, type_name, [qos(
+                profile.reliability == ReliabilityPolicy.RELIABLE,
+                profile.durability == DurabilityPolicy.TRANSIENT_LOCAL, profile.depth)])
         self.timer = node.create_timer(poll_period, self._discover)
         self._discover()
 
@@ -85,6 +94,7 @@ class Recorder:
     def _discover(self):
         if self.bag is None:
             return
+        self.bag.flush_if_due()  # a quiet topic's last messages reach the disk too
         available = dict(self.node.get_topic_names_and_types())
         for topic in self.topics:
             if topic in self.subscriptions or topic not in available:
@@ -125,6 +135,12 @@ class Recorder:
     def _write(self, topic, data):
         if self.bag is not None:
             self.bag.write_raw(topic, self.node.get_clock().now().nanoseconds, data)
+
+    def feed(self, topic, message):
+        """Write a message of a `fed` topic (its resolved name), stamped with the node's clock."""
+        if self.bag is not None:
+            self.bag.write_raw(topic, self.node.get_clock().now().nanoseconds,
+                               serialize_message(message))
 
     def counts(self):
         """Return {topic: messages written} so far."""

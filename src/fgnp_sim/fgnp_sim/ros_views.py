@@ -2,19 +2,24 @@
 What ROS tools expect of a diff-drive simulator, built from a core `State`.
 
 `odom` (nav_msgs/Odometry, REP 105: the pose in the fixed frame `field`, the twist in the body
-frame `base_link`) as stage_ros2 and Gazebo's diff-drive publish it, and `field/markers`
+frame `base_link`) as stage_ros2 and Gazebo's diff-drive publish it, the same pose as the
+transform `field` -> `base_link` on `tf` (tf2_msgs/TFMessage, with `field` -> `ball`), and
+`field/markers`
 (visualization_msgs/MarkerArray: the walls, the robot and the ball) so that RViz and Foxglove
 draw the field in the frame `field`.
 """
 
 import math
 
+from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .world import WALL_THICKNESS
 
 BODY_FRAME = 'base_link'
+BALL_FRAME = 'ball'
 # The simulation is exact in the plane: a small variance on x, y and yaw, and a large one on
 # z, roll and pitch, which a planar robot does not observe (the usual planar-robot practice).
 PLANAR_VARIANCE, UNOBSERVED_VARIANCE = 1e-9, 1e6
@@ -48,6 +53,29 @@ def fill_odometry(msg, state, stamp):
     msg.twist.twist.linear.x = cos * state.robot_vx + sin * state.robot_vy
     msg.twist.twist.linear.y = -sin * state.robot_vx + cos * state.robot_vy
     msg.twist.twist.angular.z = state.robot_omega
+    return msg
+
+
+def transforms(frame_id):
+    """Return a TFMessage with the transforms `frame_id` -> base_link and -> ball."""
+    robot, ball = TransformStamped(), TransformStamped()
+    for transform, child in ((robot, BODY_FRAME), (ball, BALL_FRAME)):
+        transform.header.frame_id = frame_id
+        transform.child_frame_id = child
+        transform.transform.rotation.w = 1.0
+    return TFMessage(transforms=[robot, ball])
+
+
+def fill_transforms(msg, state, stamp):
+    """Write a State into a `transforms` message: the robot's pose (as odom's) and the ball's."""
+    robot, ball = msg.transforms
+    robot.header.stamp = ball.header.stamp = stamp
+    robot.transform.translation.x = state.robot_x
+    robot.transform.translation.y = state.robot_y
+    robot.transform.rotation.z = math.sin(0.5 * state.robot_theta)
+    robot.transform.rotation.w = math.cos(0.5 * state.robot_theta)
+    ball.transform.translation.x = state.ball_x
+    ball.transform.translation.y = state.ball_y
     return msg
 
 

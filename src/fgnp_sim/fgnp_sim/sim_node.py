@@ -2,9 +2,14 @@
 The `sim` node: the field simulator on ROS topics and services.
 
 Publishes (relative names, so a namespace makes an independent simulator):
-  world_state  fgnp_msgs/WorldState, reliable, deep history (a slow scorer loses nothing)
+  world_state  fgnp_msgs/WorldState, reliable, transient local depth 1 (a late joiner that asks
+               for it gets the pending state; nothing is ever sent twice)
   robot/pose, ball/pose  geometry_msgs/PoseStamped in frame `field`
-  /clock       rosgraph_msgs/Clock, the simulation time
+  odom         nav_msgs/Odometry, `field` -> `base_link`
+  tf           tf2_msgs/TFMessage: `field` -> `base_link` (odom's pose) and `field` -> `ball`
+               (relative, as odom: a namespaced simulator has its own tree, as Nav2's robots)
+  /clock       rosgraph_msgs/Clock, the simulation time: by default only a simulator in the
+               root namespace publishes it (publish_clock), so side by side time never goes back
 Subscribes: cmd_vel (geometry_msgs/Twist). Service: ~/reset (fgnp_msgs/ResetEpisode).
 """
 
@@ -16,18 +21,20 @@ from fgnp_msgs.srv import ResetEpisode
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock as RosClock, ClockType
-from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
 from .heap import release_free_memory
-from .parameters import NODE_SETTINGS, WORLD_SETTINGS, WorldConfig
+from .parameters import node_settings, WORLD_SETTINGS, WorldConfig
 from .ros_main import spin_node
 from .ros_parameters import applying_callback, declare_settings, validating_callback
-from .ros_qos import clock_qos, command_qos, latched_qos, world_state_qos
-from .ros_views import field_markers, fill_odometry, move_markers, odometry
+from .ros_qos import clock_qos, command_qos, latched_qos, tf_qos, world_state_publisher_qos
+from .ros_velocity import watch_velocity_types
+from .ros_views import (field_markers, fill_odometry, fill_transforms, move_markers, odometry,
+                        transforms)
 from .ros_world_state import fill_world_state
 from .world import Pose, ResetError, World
 
@@ -51,11 +58,10 @@ class SimNode(Node):
     def __init__(self, **kwargs):
         """Declare parameters, start the first episode, create the interfaces."""
         super().__init__('sim', **kwargs)
-        self.settings = declare_settings(self, WORLD_SETTINGS + NODE_SETTINGS)
-        self.add_on_set_parameters_callback(
-            validating_callback(WORLD_SETTINGS + NODE_SETTINGS, self._check_change))
-        self.add_post_set_parameters_callback(
-            applying_callback(WORLD_SETTINGS + NODE_SETTINGS, self._apply_change))
+        settings = WORLD_SETTINGS + node_settings(self.get_namespace())
+        self.settings = declare_settings(self, settings)
+        self.add_on_set_parameters_callback(validating_callback(settings, self._check_change))
+        self.add_post_set_parameters_callback(applying_callback(settings, self._apply_change))
         self.world = World(WorldConfig.from_mapping(self.settings))
         self.world_config_dirty = False
         self.resets = 0
@@ -64,25 +70,27 @@ class SimNode(Node):
         self.clock_ns = 0
         self.episode_start_ns = 0
 
-        # In lockstep the simulator waits for a command per state; a controller that joins
-        # after a state was published would wait for ever, so the pending state is sent
-        # again whenever a new world_state subscriber matches (either start order works).
-        self.state_pub = self.create_publisher(
-            WorldState, 'world_state', world_state_qos(),
-            event_callbacks=PublisherEventCallbacks(matched=self._on_matched))
+        # In lockstep the simulator waits for a command per state: a controller that joins
+        # after a state was published gets it as a late joiner (transient local, depth 1).
+        self.state_pub = self.create_publisher(WorldState, 'world_state',
+                                               world_state_publisher_qos())
         self.robot_pub = self.create_publisher(PoseStamped, 'robot/pose', 10)
         self.ball_pub = self.create_publisher(PoseStamped, 'ball/pose', 10)
-        self.clock_pub = self.create_publisher(Clock, '/clock', clock_qos())
+        self.clock_pub = None  # created when publish_clock is first true: one owner shows
         # The simulator is the source of /clock: its own loop and watchdog run on steady
         # time, whatever use_sim_time says (on the ROS clock they would wait for themselves).
         self.steady = RosClock(clock_type=ClockType.STEADY_TIME)
         self.odom_pub = self.create_publisher(Odometry, 'odom', 10)
+        self.tf_pub = self.create_publisher(TFMessage, 'tf', tf_qos())
         self.markers_pub = self.create_publisher(MarkerArray, 'field/markers', latched_qos())
-        if self.settings['use_stamped_velocity']:
+        stamped = self.settings['use_stamped_velocity']
+        if stamped:
             self.create_subscription(TwistStamped, 'cmd_vel',
                                      lambda msg: self._on_command(msg.twist), command_qos())
         else:
             self.create_subscription(Twist, 'cmd_vel', self._on_command, command_qos())
+        # A controller speaking the other type reaches nothing, silently: say it.
+        watch_velocity_types(self, stamped, self.get_publishers_info_by_topic)
         # Requests queue up to RESET_QUEUE deep (the default 10 dropped a burst silently).
         self.create_service(ResetEpisode, '~/reset', self._on_reset,
                             qos_profile=QoSProfile(depth=RESET_QUEUE,
@@ -95,6 +103,7 @@ class SimNode(Node):
         self._ball_msg.header.frame_id = FRAME_ID
         self._clock_msg = Clock()
         self._odom_msg = odometry(FRAME_ID)
+        self._tf_msg = transforms(FRAME_ID)
         self._markers = field_markers(FRAME_ID, self.world.config)
 
         self.latest_command = (0.0, 0.0)
@@ -110,6 +119,10 @@ class SimNode(Node):
         self.get_logger().info(
             f'simulating a {config.field_length} m x {config.field_width} m field in {mode} '
             f'mode, control period {config.control_period:.4f} s')
+        if not self.settings['publish_clock']:
+            self.get_logger().info(
+                f'not publishing /clock (namespace {self.get_namespace()}): of several '
+                'simulators side by side, the one started with publish_clock:=true owns it')
 
     # -- parameters ------------------------------------------------------------------------
 
@@ -126,6 +139,9 @@ class SimNode(Node):
             self.world_config_dirty = True  # applied at the next reset
         if 'mode' in changes:
             self._apply_mode(changes['mode'])
+        if changes.get('publish_clock') is False and self.clock_pub is not None:
+            self.destroy_publisher(self.clock_pub)  # no longer an owner of /clock
+            self.clock_pub = None
 
     def _apply_mode(self, mode):
         if self.timer is not None:
@@ -134,11 +150,6 @@ class SimNode(Node):
         if mode == 'realtime':
             self.timer = self.create_timer(self.world.config.control_period, self._on_timer,
                                            clock=self.steady)
-
-    def _on_matched(self, status):
-        if status.current_count_change > 0 and self.settings['mode'] == 'lockstep' and \
-                self.world.last_state is not None:
-            self.state_pub.publish(self._state_msg)
 
     # -- stepping --------------------------------------------------------------------------
 
@@ -188,10 +199,14 @@ class SimNode(Node):
             self.ball_pub.publish(self._ball_msg)
         if self.odom_pub.get_subscription_count():
             self.odom_pub.publish(fill_odometry(self._odom_msg, state, stamp))
+        if self.tf_pub.get_subscription_count():
+            self.tf_pub.publish(fill_transforms(self._tf_msg, state, stamp))
         if self.markers_pub.get_subscription_count():
             self.markers_pub.publish(move_markers(self._markers, state, stamp))
         if self.settings['publish_clock'] and self.clock_ns > 0:
             # Time 0 means "not set yet" to a node on sim time: the first tick is step 1.
+            if self.clock_pub is None:
+                self.clock_pub = self.create_publisher(Clock, '/clock', clock_qos())
             self._clock_msg.clock = stamp
             self.clock_pub.publish(self._clock_msg)
 
@@ -223,6 +238,9 @@ class SimNode(Node):
             self._markers = field_markers(FRAME_ID, world.config)
         self.latest_command = (0.0, 0.0)
         self.last_command_ns = None
+        # The new episode's first state is one period after the last one published: stamps
+        # (and /clock) strictly increase, so no instant has two poses.
+        self.clock_ns += self.period_ns
         self._publish(state)
         self._publish_markers(state)  # latched: a viewer that joins later gets this field
         self.resets += 1

@@ -101,7 +101,7 @@ def start_sim(executor, namespace, **parameters):
 
 @pytest.fixture
 def lockstep(executor):
-    start_sim(executor, '/t_lock', mode='lockstep')
+    start_sim(executor, '/t_lock', mode='lockstep', publish_clock=True)
     client = Client(executor, '/t_lock')
     client.wait_for_connections()
     return client
