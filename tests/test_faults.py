@@ -61,6 +61,78 @@ def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchang
         rclpy.try_shutdown(context=context)
 
 
+def test_a_worker_killed_while_the_pairs_start_is_started_again(local_scores):
+    from fgnp_evolver.evolver_node import EvolverNode
+    from fgnp_evolver.evaluation.ros import RosEvaluator
+    import threading
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = EvolverNode(namespace='/t_start_fault', context=context)
+    spawn, killed = RosEvaluator._spawn, []
+
+    def spawn_then_kill_the_first_simulator(self, namespace):
+        children = spawn(self, namespace)
+        if not killed:  # a few seconds in: Python and rclpy are still starting up
+            killed.append(children[0])
+            threading.Timer(2.0, lambda: os.killpg(children[0].pid, signal.SIGKILL)).start()
+        return children
+    RosEvaluator._spawn = spawn_then_kill_the_first_simulator
+    evaluator = None
+    try:
+        evaluator = RosEvaluator(node, workers=2, spawn=True, prefix='fgnp_ts')
+        assert killed[0].poll() is not None  # it did die while starting
+        first = evaluator.spawned_processes()[evaluator.pairs[0].namespace][0]
+        assert first is not killed[0]  # and was started again
+        scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
+        for ros, local in zip(scores, local_scores):
+            assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+    finally:
+        RosEvaluator._spawn = spawn
+        if evaluator is not None:
+            evaluator.close()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def test_a_worker_frozen_mid_episode_has_its_episode_moved(local_scores):
+    from fgnp_evolver.evolver_node import EvolverNode
+    from fgnp_evolver.evaluation.ros import RosEvaluator, WorkerPair
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = EvolverNode(namespace='/t_freeze', context=context)
+    receive, frozen, running = WorkerPair.receive, [], {}
+
+    def freeze_in_the_middle(self, msg):
+        receive(self, msg)
+        if self.namespace == '/fgnp_tz0' and msg.step == 20 and not frozen:
+            simulator = running['evaluator'].spawned_processes()[self.namespace][0]
+            os.killpg(simulator.pid, signal.SIGSTOP)
+            frozen.append(simulator)
+    # Patched before the pairs subscribe: their callbacks are bound as they are made.
+    WorkerPair.receive = freeze_in_the_middle
+    evaluator = None
+    try:
+        # episode_timeout far beyond the test's own limit: only the stall rule ends the wait.
+        evaluator = running['evaluator'] = RosEvaluator(
+            node, workers=2, spawn=True, episode_timeout=3600.0, stall_timeout=2.0,
+            prefix='fgnp_tz')
+        scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
+        assert frozen and evaluator.reruns >= 1
+        assert evaluator.spawned_processes()['/fgnp_tz0'][0] is not frozen[0]  # replaced
+        for ros, local in zip(scores, local_scores):
+            assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+    finally:
+        WorkerPair.receive = receive
+        if evaluator is not None:
+            evaluator.close()
+        for child in frozen:
+            if child.poll() is None:  # never left stopped behind
+                os.killpg(child.pid, signal.SIGKILL)
+                child.wait()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
 def evolve(*args, cwd):
     return subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.commands.evolve', '--no-ros',
                              '--workers', '1', *args], cwd=cwd, stdout=subprocess.DEVNULL,
@@ -116,6 +188,39 @@ def test_an_evolver_killed_at_random_moments_resumes_to_the_same_result(tmp_path
     assert best_of(run) == best_of(tmp_path / 'whole')
     rows = list(csv.DictReader((run / 'history.csv').open()))
     assert [int(r['generation']) for r in rows] == list(range(8))
+
+
+def test_a_run_that_cannot_write_its_files_stops_in_one_line_and_resumes(tmp_path):
+    # A file-size limit (RLIMIT_FSIZE) makes a write fail as a full disk does (EFBIG there,
+    # ENOSPC here: the same OSError path), set below the last checkpoint's size (by more than
+    # its elapsed-time digits vary) so that the run fails late, earlier checkpoints written.
+    import resource
+    (tmp_path / 'small.yaml').write_text('validation: {top: 2, episodes: 1}\n')
+    args = ['--generations', '4', '--population', '8', '--steps', '200', '--seed', '5',
+            '--episodes', '1', '--config', str(tmp_path / 'small.yaml')]
+    whole = evolve(*args, '--out', str(tmp_path / 'whole'), cwd=tmp_path)
+    assert whole.wait(timeout=600) == 0, whole.stderr.read()
+    size = (tmp_path / 'whole' / 'checkpoint.json').stat().st_size
+    run = tmp_path / 'full'
+
+    def limit_file_size():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (size - 100, size - 100))
+    limited = subprocess.run(
+        [sys.executable, '-m', 'fgnp_evolver.commands.evolve', '--no-ros', '--workers', '1',
+         *args, '--out', str(run)], cwd=tmp_path, capture_output=True, text=True,
+        preexec_fn=limit_file_size, timeout=600)
+    assert limited.returncode == 1, limited.stderr
+    assert 'Traceback' not in limited.stderr
+    line = limited.stderr.strip().splitlines()[-1]
+    assert line.startswith('error: cannot write ') and 'File too large' in line
+    assert f'--resume {run}' in line
+    left = [p.name for p in run.rglob('*') if p.is_file()]
+    assert left and not [name for name in left if name.startswith('.tmp-')]
+    for path in run.rglob('*.json'):
+        json.loads(path.read_text())  # every file there is whole
+    resumed = evolve('--resume', str(run), cwd=tmp_path)
+    assert resumed.wait(timeout=600) == 0, resumed.stderr.read()
+    assert best_of(run) == best_of(tmp_path / 'whole')
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])

@@ -25,6 +25,7 @@ setup(
             'sim = fgnp_sim.sim_node:main',
             'record = fgnp_sim.record_node:main',
             'live_view = fgnp_sim.live_view_node:main',
+            'recover = fgnp_sim.recover_command:main',
         ],
     },
 )

@@ -19,10 +19,13 @@ behaviour_models    optional: learned node type -> installed model name or embed
 provenance          where it came from: seed, generation, fitness, config, ...
 ==================  ======================================================================
 
-Loading executes nothing (no pickle, no eval); node types come only from the registry
-(`fgnp_controller.nodes`). An invalid document raises `GenomeError` naming the JSON path of
-the first problem. The interpreter (`fgnp_controller.interpreter`) is built from a genome and
-kept apart from it, so the genetic operators work on plain data.
+At most MAX_NODES nodes: a bigger genome is refused before anything else is checked, so a
+load never stalls the controller for long (5,000 network nodes, 4 MB: `ros2 run
+fgnp_evolver bench` measures it). Loading executes nothing (no pickle, no eval); node types
+come only from the registry (`fgnp_controller.nodes`). An invalid document raises
+`GenomeError` naming the JSON path of the first problem. The interpreter
+(`fgnp_controller.interpreter`) is built from a genome and kept apart from it, so the genetic
+operators work on plain data.
 """
 
 import copy
@@ -30,6 +33,7 @@ import functools
 import json
 import os
 
+import fastjsonschema
 from fgnp_sim.units import cm_to_m, deg_to_rad
 import jsonschema
 
@@ -42,6 +46,7 @@ FORMAT = 'fgnp-genome'
 VERSION = 1
 SCHEMA_PATH = os.path.join(os.path.dirname(__file__), 'schema', 'genome.schema.json')
 DEFAULT_MODEL = 'pursuit_default'
+MAX_NODES = 5000  # evolved genomes have tens of nodes; the limit keeps a load short
 PURSUIT_TYPE = 'fuzzy_rl'  # the node type of the paper's Fuzzy-RL pursuit system
 
 # The paper's settings (Algorithm 1 and Fig. 3), converted to SI here.
@@ -100,6 +105,24 @@ def _params_validator(type_name):
     return jsonschema.Draft202012Validator(getattr(cls, 'params_schema', {}))
 
 
+@functools.lru_cache(maxsize=64)
+def _params_check(type_name):
+    # The same schema compiled to Python (fastjsonschema): a network node's 101 weights are
+    # checked in microseconds instead of milliseconds, so a load of thousands of nodes takes
+    # a fraction of a second. It only says "valid"; an invalid document is explained by
+    # jsonschema (`_first_schema_error`), whose message names the path and the reason.
+    cls = node_types.node_class(type_name)
+    return fastjsonschema.compile(getattr(cls, 'params_schema', {}))
+
+
+def _params_error(type_name, params, prefix):
+    try:
+        _params_check(type_name)(params)
+        return None
+    except fastjsonschema.JsonSchemaException:
+        return _first_schema_error(_params_validator(type_name), params, prefix)
+
+
 def _first_schema_error(validator, document, prefix='$'):
     error = jsonschema.exceptions.best_match(validator.iter_errors(document))
     if error is None:
@@ -123,6 +146,10 @@ def validate(document):
     except JsonError as error:
         path, _, reason = str(error).partition(': ')
         raise GenomeError(path, reason) from None
+    nodes = document.get('nodes') if isinstance(document, dict) else None
+    if isinstance(nodes, list) and len(nodes) > MAX_NODES:
+        raise GenomeError('$.nodes', f'{len(nodes):,} nodes: at most {MAX_NODES:,} (a bigger '
+                          'genome would stall the controller while it loads)')
     error = _first_schema_error(_schema_validator(), document)
     if error:
         raise error
@@ -192,11 +219,10 @@ def _validate_node(node, path, ids, start_id, sets):
         if target == start_id:
             raise GenomeError(target_path, 'a connection may not lead to the start node')
     if kind != node_types.START:
-        validator = _params_validator(kind)
         # Absent params are checked only where the type requires some (the network's
         # weights): a genome's hundreds of other nodes cost nothing here.
-        if 'params' in node or validator.schema.get('required'):
-            error = _first_schema_error(validator, node.get('params', {}), f'{path}.params')
+        if 'params' in node or _params_validator(kind).schema.get('required'):
+            error = _params_error(kind, node.get('params', {}), f'{path}.params')
             if error:
                 raise error
 

@@ -48,8 +48,35 @@ def _find_problem(value, path='$', depth=0):
     return None
 
 
+def _is_plain(value, depth=0):
+    # `_find_problem` without the paths, which cost most of its time on a big document: the
+    # common answer (nothing wrong) comes several times faster, and a problem is then placed
+    # by `_find_problem`. Exact types only (what json.loads makes); anything else is asked
+    # of `_find_problem` itself.
+    if depth > MAX_DEPTH:
+        return False
+    kind = type(value)
+    if kind is float:
+        return math.isfinite(value)
+    if kind is list:
+        for item in value:
+            if type(item) is float:
+                if not math.isfinite(item):
+                    return False
+            elif not _is_plain(item, depth + 1):
+                return False
+        return True
+    if kind is dict:
+        return all(_is_plain(item, depth + 1) for item in value.values())
+    if kind in (int, str, bool, type(None)):
+        return True
+    return _find_problem(value, depth=depth) is None
+
+
 def check_plain(value):
     """Raise JsonError if a parsed value has a non-finite number or is nested too deeply."""
+    if _is_plain(value):
+        return
     found = _find_problem(value)
     if found:
         raise JsonError(f'{found[0]}: {found[1]}')
@@ -130,9 +157,12 @@ def write_text_atomic(path, text):
             stream.flush()
             os.fsync(stream.fileno())
         os.replace(temporary, path)
-    except BaseException:
+    except BaseException as error:
         if os.path.exists(temporary):
-            os.unlink(temporary)
+            os.unlink(temporary)  # nothing half written is left behind
+        if isinstance(error, OSError) and error.filename in (None, temporary):
+            # A failed write names no file (or the temporary one): name the one meant.
+            raise OSError(error.errno, error.strerror, path) from None
         raise
 
 

@@ -187,3 +187,36 @@ def test_genome_files_that_never_end_or_are_too_large_in_bytes_are_refused(tmp_p
         parse_json(text)
     with pytest.raises(JsonError, match='digit'):
         parse_json('{"a": ' + '9' * 5000 + '}')
+
+
+def network_chain(count, rng):
+    """Return a genome of `count` nodes: the start and a ring of network nodes."""
+    from fgnp_controller.nodes.network import WEIGHT_COUNT
+    document = genomes.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1}] + [
+        {'id': k, 'type': 'network', 'time': 1, 'next': k % (count - 1) + 1,
+         'params': {'weights': rng.uniform(-1.0, 1.0, WEIGHT_COUNT).round(3).tolist()}}
+        for k in range(1, count)]
+    return document
+
+
+def test_a_genome_beyond_the_node_limit_is_refused_and_one_at_it_loads():
+    rng = np.random.default_rng(4)
+    at_limit = network_chain(genomes.MAX_NODES, rng)
+    assert len(genomes.loads(json.dumps(at_limit))['nodes']) == genomes.MAX_NODES
+    beyond = network_chain(genomes.MAX_NODES + 1, rng)
+    with pytest.raises(genomes.GenomeError, match='at most 5,000'):
+        genomes.loads(json.dumps(beyond))
+
+
+@pytest.mark.parametrize('weights, words', [
+    (['x'] + [0.0] * 100, "is not of type 'number'"), ([2000.0] + [0.0] * 100, 'maximum'),
+    ([0.0] * 100, 'too short'), ([True] + [0.0] * 100, "is not of type 'number'"),
+])
+def test_bad_network_weights_are_explained_by_path_and_reason(weights, words):
+    # The compiled fast check only passes good parameters; a bad one gets jsonschema's reason.
+    document = network_chain(3, np.random.default_rng(0))
+    document['nodes'][2]['params']['weights'] = weights
+    with pytest.raises(genomes.GenomeError) as error:
+        genomes.validate(document)
+    assert str(error.value).startswith('$.nodes[2].params.weights') and words in str(error.value)

@@ -88,6 +88,7 @@ SCHEMA = {
         'ros': {'type': 'object', 'additionalProperties': False, 'properties': {
             'workers': dict(_INT, minimum=1, maximum=256),
             'episode_timeout': dict(_NUM, exclusiveMinimum=0, maximum=86400),
+            'stall_timeout': dict(_NUM, exclusiveMinimum=0, maximum=86400),
             'max_reruns': dict(_INT, minimum=0, maximum=1000)}},
         'cluster': {'type': 'object', 'additionalProperties': False, 'properties': {
             'address': {'type': 'string', 'maxLength': 1000},

@@ -52,6 +52,20 @@ class RunDirectoryError(RuntimeError):
     """A run directory that cannot be used as asked (exists, or holds no checkpoint)."""
 
 
+def write_failure(error, out=None):
+    """
+    Return the one line that says a run could not write its files, and how to go on.
+
+    Disk full, a file-size limit, a directory made read-only: the files written so far are
+    whole (every write is atomic) and the checkpoint is the last one that fitted.
+    """
+    where = f' {error.filename}' if getattr(error, 'filename', None) else ''
+    line = f'error: cannot write{where}: {error.strerror or error}'
+    if out:
+        line += f' (the run so far is kept: --resume {out} goes on once it can be written)'
+    return line
+
+
 def prepare(directory, force=False):
     """Create a fresh run directory; refuse a non-empty one unless `force`."""
     if os.path.isdir(directory) and os.listdir(directory) and not force:

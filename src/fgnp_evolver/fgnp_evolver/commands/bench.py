@@ -16,6 +16,7 @@ the same run:
 """
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -69,7 +70,7 @@ def dds_limit(round_trips, namespace='/fgnp_bench_echo'):
     from fgnp_msgs.msg import WorldState
     from geometry_msgs.msg import Twist
     from fgnp_sim.ros_main import fast_executor
-    from fgnp_sim.ros_qos import command_qos, world_state_qos
+    from fgnp_sim.ros_qos import command_qos, world_state_publisher_qos
     echo = subprocess.Popen([sys.executable, '-m', 'fgnp_evolver.commands.bench_echo',
                              namespace], start_new_session=True)
     context = rclpy.Context()
@@ -79,7 +80,7 @@ def dds_limit(round_trips, namespace='/fgnp_bench_echo'):
     executor.add_node(node)
     try:
         replies = []
-        pub = node.create_publisher(WorldState, 'world_state', world_state_qos())
+        pub = node.create_publisher(WorldState, 'world_state', world_state_publisher_qos())
         node.create_subscription(Twist, 'cmd_vel', replies.append, command_qos())
         deadline = time.monotonic() + 60
         while pub.get_subscription_count() == 0 or node.count_publishers('cmd_vel') == 0:
@@ -132,6 +133,23 @@ def ros_rates(pairs_list, steps, episodes_per_pair):
             node.destroy_node()
             rclpy.try_shutdown(context=context)
     return rates
+
+
+def genome_load_seconds(count=None, seed=0):
+    """Return (nodes, bytes, s) to parse, check and build a genome of network nodes."""
+    from fgnp_controller.interpreter import Program
+    from fgnp_controller.nodes.network import WEIGHT_COUNT
+    count = count or genomes.MAX_NODES
+    rng = np.random.default_rng(seed)
+    document = genomes.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1}] + [
+        {'id': k, 'type': 'network', 'time': 1, 'next': k % (count - 1) + 1,
+         'params': {'weights': rng.uniform(-1.0, 1.0, WEIGHT_COUNT).round(3).tolist()}}
+        for k in range(1, count)]
+    text = json.dumps(document)
+    started = time.perf_counter()
+    Program(genomes.loads(text))  # what ~/load_genome does before it answers
+    return count, len(text), time.perf_counter() - started
 
 
 def evolver_peak_rss(population, steps, generations=1):
@@ -214,6 +232,8 @@ def run(args):
                                                           for k, v in rates.items()},
                           'steps_per_s_total': {str(k): v for k, v in rates.items()}}
     figures['evolver_peak_rss_mb_population_200'] = evolver_peak_rss(200, args.rss_steps)
+    nodes, size, seconds = genome_load_seconds()
+    figures['genome_load'] = {'nodes': nodes, 'bytes': size, 'seconds': seconds}
     generation = generation_seconds(args.paper_population, args.paper_steps, workers=cores,
                                     seed=3)
     scale = (1000 / args.paper_steps) * (200 / args.paper_population)
@@ -253,6 +273,9 @@ def table(figures):
                          'DDS limit per pair'))
     rows.append(('evolver peak RSS, population 200',
                  f"{figures['evolver_peak_rss_mb_population_200']:.0f} MB", 'target 500 MB'))
+    load = figures['genome_load']
+    rows.append((f"genome load, {load['nodes']:,} network nodes ({load['bytes'] / 1e6:.1f} MB)",
+                 f"{load['seconds']:.2f} s", 'the node limit; ~/load_genome answers after it'))
     paper = figures['paper_scale']
     rows.append(('paper-scale evolution (200 x 50 x 1000)', f"{paper['extrapolated_s']:.0f} s",
                  paper['label'] + '; ' + paper['measured']))

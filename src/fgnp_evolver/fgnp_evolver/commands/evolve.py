@@ -19,7 +19,7 @@ from ..evaluation import BackendError
 from ..evolution import evolve, held_out_test
 from ..run_directory import (best_genome, load_checkpoint, prepare, ProgressReporter,
                              RESUME_MAY_CHANGE, RunDirectoryError, RunDirectoryReporter,
-                             write_test_report)
+                             write_failure, write_test_report)
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 OVERRIDES = ('generations', 'population', 'episodes', 'steps', 'seed', 'backend', 'workers')
@@ -82,10 +82,11 @@ def make_evaluator(config, args, node):
         return ClusterEvaluator(cluster.get('address', ''), cluster.get('workers', 2))
     if node is None:
         raise ConfigError('the ros backend needs ROS: drop --no-ros')
-    from ..evaluation.ros import RosEvaluator
+    from ..evaluation.ros import RosEvaluator, STALL_TIMEOUT
     ros = config.get('ros', {})
     return RosEvaluator(node, ros.get('workers', 2), spawn=args.spawn_workers is not None,
                         episode_timeout=ros.get('episode_timeout', 60.0),
+                        stall_timeout=ros.get('stall_timeout', STALL_TIMEOUT),
                         max_reruns=ros.get('max_reruns', 5), world=config.get('world', {}))
 
 
@@ -102,7 +103,7 @@ def record_best(config, best, directory):
 
 
 def main(argv=None):
-    """Run the evolution; exit status 0, 2 for bad input, 130 when interrupted."""
+    """Run the evolution; exit 0, 1 when its files cannot be written, 2 for bad input, 130."""
     import rclpy.utilities
     argv = sys.argv if argv is None else argv
     args = parser().parse_args(rclpy.utilities.remove_ros_args(argv)[1:])
@@ -145,6 +146,11 @@ def main(argv=None):
     except (ConfigError, RunDirectoryError, GenomeError, BackendError) as error:
         print(f'error: {error}', file=sys.stderr)
         return 2
+    except OSError as error:  # disk full, a file-size limit, no permission, mid-run
+        resumable = out if out and os.path.isfile(os.path.join(out, 'checkpoint.json')) \
+            else None
+        print(write_failure(error, resumable), file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         if out:
             print(f'\ninterrupted: resume with --resume {out}', file=sys.stderr)

@@ -6,6 +6,7 @@ See `fgnp_evolver.experiment` for what it runs and writes.
 
 import argparse
 import copy
+import errno
 import os
 import sys
 import time
@@ -18,6 +19,7 @@ from ..config import ConfigError
 from ..evaluation.local import LocalEvaluator
 from ..experiment import __doc__ as EXPERIMENT_DOC, Experiment, load_experiment
 from ..experiment_summary import summary_markdown
+from ..run_directory import write_failure
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 
@@ -44,9 +46,16 @@ def main(argv=None):
         with LocalEvaluator(workers) as evaluator:
             summary = Experiment(config, results, work, evaluator,
                                  progress=lambda line: print(line, flush=True)).run()
-    except (ConfigError, genomes.GenomeError, OSError) as error:
+    except (ConfigError, genomes.GenomeError) as error:
         print(f'error: {error}', file=sys.stderr)
         return 2
+    except OSError as error:  # a file it names that cannot be read, or disk full mid-run
+        if isinstance(error, FileNotFoundError) or error.errno in (errno.EACCES, errno.EISDIR):
+            print(f'error: {error.filename}: {error.strerror}', file=sys.stderr)
+            return 2
+        print(write_failure(error), '(finished runs are kept: run the same command again '
+              'once it can be written)', file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print('\ninterrupted: run the same command again to resume', file=sys.stderr)
         return INTERRUPTED

@@ -6,9 +6,12 @@ Each episode plays on a pair in a namespace (`/fgnp_w0`, `/fgnp_w1`, ...):
 (the episode's world seed, lockstep); the simulator publishes `world_state`, the controller
 answers each state with one `cmd_vel`, and the evaluator collects the same `world_state`
 stream and scores it with the same Algorithm 1 function as every backend. A missing step (a
-gap) or no progress within the time-out re-runs the episode (on another pair when there is
-one) and is counted. The pairs are spawned (`ros2 run` processes this evaluator owns) or
-found running; either way their field must be the one the evolution scores against.
+gap), a pair that stops stepping for `stall_timeout` in the middle of an episode, or no
+progress within `episode_timeout` re-runs the episode (on another pair when there is one) and
+is counted. The pairs are spawned (`ros2 run` processes this evaluator owns) or found running;
+either way their field must be the one the evolution scores against. A spawned pair that dies
+or does not answer while it starts is started again (START_ATTEMPTS times at most), as one
+that dies or stalls mid-run is.
 """
 
 from dataclasses import fields
@@ -36,6 +39,8 @@ from ..signals import check_interrupt, deferred
 
 WORKER_PREFIX = 'fgnp_w'
 START_TIMEOUT = 10.0  # s from the reset's reply to the step-0 state before a re-run
+START_ATTEMPTS = 3  # starts of a spawned pair before the run gives up on it
+STALL_TIMEOUT = 5.0  # s without a step in the middle of an episode: the pair has stalled
 _EPISODE_LIMIT = 2 ** 32
 
 
@@ -167,9 +172,13 @@ class RosEvaluator(Evaluator):
     """Episodes over services on worker pairs; fitness from the world_state stream."""
 
     def __init__(self, node, workers=2, spawn=False, episode_timeout=60.0, max_reruns=5,
-                 prefix=WORKER_PREFIX, discovery_timeout=60.0, logger=None, world=None):
+                 prefix=WORKER_PREFIX, discovery_timeout=60.0, logger=None, world=None,
+                 stall_timeout=STALL_TIMEOUT):
         """
         Spawn `workers` pairs (spawn=True), or find the running `/<prefix>K` pairs.
+
+        Time-outs in s: `discovery_timeout` for a pair to start and answer, `stall_timeout`
+        between two steps of an episode, `episode_timeout` for any progress at all.
 
         `world`: the run's WorldConfig values (the config's `world`; empty: the defaults).
         Spawned pairs are started with them; every pair's simulator and controller are
@@ -181,6 +190,7 @@ class RosEvaluator(Evaluator):
         self.executor = fast_executor(context=node.context)
         self.executor.add_node(node)
         self.episode_timeout = episode_timeout
+        self.stall_timeout = stall_timeout
         self.max_reruns = max_reruns
         self.prefix = prefix
         self.children = {}
@@ -194,13 +204,15 @@ class RosEvaluator(Evaluator):
                 namespaces = [f'/{prefix}{k}' for k in range(workers)]
                 for namespace in namespaces:
                     self.children[namespace] = self._spawn(namespace)
+                self.pairs = [WorkerPair(node, ns) for ns in namespaces]
+                self._start_spawned(discovery_timeout)
             else:
                 namespaces = self._discover(workers, discovery_timeout)
-            self.pairs = [WorkerPair(node, ns) for ns in namespaces]
-            self._wait(lambda: all(p.ready() for p in self.pairs), discovery_timeout,
-                       'the worker pairs to answer')
-            for pair in self.pairs:
-                self._check_world(pair.namespace, discovery_timeout)
+                self.pairs = [WorkerPair(node, ns) for ns in namespaces]
+                self._wait(lambda: all(p.ready() for p in self.pairs), discovery_timeout,
+                           'the worker pairs to answer')
+                for pair in self.pairs:
+                    self._check_world(pair.namespace, discovery_timeout)
         except BaseException:
             # Interrupted (or failed) while the pairs start: nobody else holds the handles.
             self.close()
@@ -266,6 +278,36 @@ class RosEvaluator(Evaluator):
                                           start_new_session=True)
         return [sim, controller]
 
+    def _start_spawned(self, timeout):
+        """Wait for the spawned pairs to answer; start again one that dies or hangs."""
+        attempts = {pair.namespace: 1 for pair in self.pairs}
+        started = {pair.namespace: time.monotonic() for pair in self.pairs}
+        waiting = {pair.namespace for pair in self.pairs}
+        while waiting:
+            for pair in [p for p in self.pairs if p.namespace in waiting]:
+                namespace = pair.namespace
+                dead = any(child.poll() is not None for child in self.children[namespace])
+                late = time.monotonic() - started[namespace] > timeout
+                if not (dead or late) and pair.ready():
+                    try:
+                        self._check_world(namespace, timeout)
+                        waiting.discard(namespace)
+                        continue
+                    except RuntimeError:  # it stopped answering halfway: as a dead one
+                        dead = True
+                if not (dead or late):
+                    continue
+                what = 'died' if dead else f'did not answer within {timeout:.0f} s'
+                if attempts[namespace] >= START_ATTEMPTS:
+                    raise BackendError(f'worker pair {namespace} {what} while starting, '
+                                       f'{attempts[namespace]} times: see its output above')
+                attempts[namespace] += 1
+                self.logger.warning(f'worker pair {namespace} {what} while starting: '
+                                    'starting it again')
+                self._replace_pair(pair)
+                started[namespace] = time.monotonic()
+            self._spin(0.05)
+
     def _discover(self, workers, timeout):
         pattern = re.compile(rf'^/{re.escape(self.prefix)}\d+$')
         found = []
@@ -330,10 +372,21 @@ class RosEvaluator(Evaluator):
                         job = queue.pop()
                         pair.start(job, self._episode_id(), texts[job.genome_index])
                     continue
-                stalled = time.monotonic() - pair.last_progress > self.episode_timeout
-                if pair.phase == WorkerPair.RUNNING and not pair.rows and \
-                        time.monotonic() - pair.last_progress > START_TIMEOUT:
-                    pair.problem = f'no step-0 state {START_TIMEOUT:.0f} s after the reset'
+                idle = time.monotonic() - pair.last_progress
+                stalled = idle > self.episode_timeout
+                if pair.rows and idle > self.stall_timeout:
+                    # Steps come every millisecond or so (the states may come before the
+                    # reset's reply): a pair silent this long in the middle of an episode is
+                    # frozen or gone; its episode goes elsewhere and the pair is replaced.
+                    pair.problem = f'no step for {self.stall_timeout:.0f} s in an episode'
+                    stalled = True
+                elif not pair.rows and idle > START_TIMEOUT:
+                    if pair.phase == WorkerPair.RUNNING:
+                        pair.problem = f'no step-0 state {START_TIMEOUT:.0f} s after the reset'
+                    else:  # a load_genome or reset that a frozen node never answers
+                        asked = 'load_genome' if pair.phase == WorkerPair.LOADING else 'reset'
+                        pair.problem = f'no answer to {asked} in {START_TIMEOUT:.0f} s'
+                        stalled = True
 
                 if pair.finished:
                     results[(pair.job.genome_index, pair.job.episode_index)] = score_episode(
@@ -374,12 +427,18 @@ class RosEvaluator(Evaluator):
         # there prints a fatal error), and a running node exits cleanly on either.
         for child in children:
             if child.poll() is None:
-                child.send_signal(signal.SIGTERM)
+                # Its own process group (`ros2 run` and the node it starts), continued too:
+                # a frozen (SIGSTOPped) pair then acts on the SIGTERM at once.
+                for sig in (signal.SIGTERM, signal.SIGCONT):
+                    try:
+                        os.killpg(child.pid, sig)
+                    except ProcessLookupError:
+                        pass
         for child in children:
             try:
                 child.wait(timeout=10)
             except subprocess.TimeoutExpired:
-                child.kill()
+                os.killpg(child.pid, signal.SIGKILL)
                 child.wait()
 
     def spawned_processes(self):
