@@ -6,7 +6,7 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build evolve evolve-paper evolve-learned models sensitivity experiment test fuzz \
+.PHONY: all setup build evolve evolve-paper evolve-learned models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -50,6 +50,11 @@ sensitivity: build
 
 # The committed results: every arm and seed of config/experiments/paper.yaml into
 # results/paper (resumable: run it again after an interruption).
+# The documentation site from docs/ (MyST Markdown) and the docstrings: build/docs/html.
+DOCS_OUT ?= build/docs/html
+docs: build
+	@$(ENV) && sphinx-build -q -b html docs $(DOCS_OUT) && echo "docs: $(DOCS_OUT)/index.html"
+
 experiment: build
 	@$(ENV) && ros2 run fgnp_evolver experiment \
 		--config src/fgnp_evolver/config/experiments/paper.yaml $(ARGS)

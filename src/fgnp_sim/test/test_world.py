@@ -285,7 +285,7 @@ def test_flush_robot_spins_on_the_spot():
 
 
 LEAK_PROBE = """
-import gc
+from fgnp_sim.heap import release_free_memory
 from fgnp_sim.world import World
 
 def rss_mb():
@@ -298,7 +298,9 @@ for k in range(1, 12001):
     world.reset(seed=k)
     world.step(1.0, 2.0)
     if k in (3000, 12000):
-        gc.collect()
+        # Live memory: a collection, and free heap pages returned (glibc's malloc_trim), so
+        # that how the heap happens to be fragmented is not counted; a kept space still is.
+        release_free_memory()
         marks[k] = rss_mb()
 print(marks[3000], marks[12000])
 """
@@ -306,9 +308,9 @@ print(marks[3000], marks[12000])
 
 def test_resets_do_not_grow_memory():
     # A fresh space per episode must not keep the old ones alive: after 3,000 resets,
-    # 9,000 more add less than 15 MB (measured here: 8.3 MB, once 10.05 MB on a loaded
-    # machine; the leak of issue 13, ~4 MB a thousand resets, would add 36). In a process
-    # of its own, so that no other test's memory counts.
+    # 9,000 more add less than 15 MB of live memory (the leak of issue 13, ~4 MB a thousand
+    # resets, would add 36; without the trim a loaded machine once measured 15.2 MB of
+    # fragmentation). In a process of its own, so that no other test's memory counts.
     import subprocess
     import sys
     out = subprocess.run([sys.executable, '-c', LEAK_PROBE], capture_output=True, text=True,
