@@ -24,14 +24,13 @@ uninterrupted run ends.
 from dataclasses import asdict, dataclass, field
 import time
 
-from fgnp_controller import genome as genomes
 import numpy as np
 
 from . import ga
-from .evaluation import (episodes_for, EvaluationSettings, GA_STREAM, TEST_STREAM, TRAIN_STREAM,
+from .evaluation import (episodes_for, EvaluationSettings, TEST_STREAM, TRAIN_STREAM,
                          VALIDATION_STREAM)
 from .fitness import FitnessConfig
-from .neuroevolution import NetworkStrategy, resumed_strategy
+from .optimizer import optimizer_class
 
 ELITES_KEPT = 5  # elite genome files written after every generation
 
@@ -80,26 +79,9 @@ def settings_from_config(config, test=False):
 
 
 def initial_state(config):
-    """Return generation 0: random genomes (or CMA-ES's first networks) from the run seed."""
-    if config.get('optimizer', 'gnp') == 'cmaes':
-        strategy = NetworkStrategy(config)
-        return EvolutionState(0, strategy.ask(), strategy.rng.bit_generator.state)
-    rng = np.random.default_rng(np.random.SeedSequence(config['seed'],
-                                                       spawn_key=(GA_STREAM,)))
-    genome_config = config.get('genome', {})
-    settings = {'model': genome_config.get('fuzzy_rl_model', genomes.DEFAULT_MODEL),
-                'steering_gain': genome_config.get('steering_gain',
-                                                   genomes.DEFAULT_STEERING_GAIN)}
-    fitness = FitnessConfig(**config.get('fitness', {}))
-    settings['speed_levels'] = fitness.speed_levels
-    settings['speed_thresholds'] = fitness.ball_distances
-    settings['judgement_sets'] = dict(genomes.DEFAULT_JUDGEMENT_SETS,
-                                      **genome_config.get('judgement_sets', {}))
-    population = [genomes.random_genome(genome_config['instances'], rng,
-                                        tuple(genome_config.get('time_range', (1, 5))),
-                                        **settings)
-                  for _ in range(config['population'])]
-    return EvolutionState(0, population, rng.bit_generator.state)
+    """Return generation 0: the optimizer's first population, drawn from the run seed."""
+    population, rng_state = optimizer_class(config).initial_population(config)
+    return EvolutionState(0, population, rng_state)
 
 
 class Reporter:
@@ -189,17 +171,13 @@ def final_pick(config, state, evaluator):
 def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
     """Run (or continue) an evolution to `config['generations']`; return the final state."""
     state = state or initial_state(config)
-    # Arm (e): CMA-ES breeds instead of Algorithm 2's operators (no hill climbing either).
-    strategy = resumed_strategy(config, state) \
-        if config.get('optimizer', 'gnp') == 'cmaes' else None
+    # Algorithm 2's GA or arm (e)'s CMA-ES (`fgnp_evolver.optimizer`): the loop below is
+    # the same for both.
+    optimizer = optimizer_class(config)(config, state)
     validation = validation_episodes(config)
     validation_top = config.get('validation', {}).get('top', 0) if validation else 0
     finalists = config.get('validation', {}).get('finalists', 5)
-    rng = np.random.default_rng()
-    rng.bit_generator.state = state.rng_state
     settings = settings_from_config(config)
-    selection = config.get('selection', {})
-    climbing = config.get('hill_climbing', {})
     started = clock()
     for reporter in reporters:
         reporter.start(config, state)
@@ -211,16 +189,10 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         population = state.population
         scores = list(evaluator.evaluate(population, episodes, settings))
         state.evaluations += len(population) * len(episodes)
-        every, stagnation = climbing.get('every', 0), climbing.get('stagnation', 0)
-        if strategy is None and climbing.get('top', 0) and climbing.get('budget', 0) and (
-                (every and (g + 1) % every == 0) or (stagnation and state.stagnant >= stagnation)):
-            for index in ga.ranking([s.fitness for s in scores])[:climbing['top']]:
-                population[index], scores[index], used = ga.hill_climb(
-                    population[index], scores[index],
-                    lambda candidates: evaluator.evaluate(candidates, episodes, settings),
-                    climbing['budget'], rng)
-                state.evaluations += used * len(episodes)
-            state.stagnant = 0
+        population, scores, used = optimizer.improve(
+            g, population, scores,
+            lambda candidates: evaluator.evaluate(candidates, episodes, settings), state)
+        state.evaluations += used * len(episodes)
         fitnesses = [s.fitness for s in scores]
         order = ga.ranking(fitnesses)
         top = scores[order[0]]
@@ -262,17 +234,7 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         state.elites = [{'genome': population[i], 'generation': g, **score_dict(scores[i])}
                         for i in order[:keep]]
         # Bred even after the last generation, so a resume with more generations goes on.
-        if strategy is not None:
-            strategy.tell(fitnesses)
-            state.tells.append(fitnesses)
-            state.population = strategy.ask()
-            state.rng_state = strategy.rng.bit_generator.state
-        else:
-            state.population = ga.next_population(
-                population, fitnesses, rng, selection.get('tournament_size', 5),
-                config.get('mutation_probability', 0.1),
-                config.get('crossover_probability', 0.5))
-            state.rng_state = rng.bit_generator.state
+        state.population = optimizer.tell(population, fitnesses, state)
         state.generation = g + 1
         if state.generation == config['generations']:
             final_pick(config, state, evaluator)

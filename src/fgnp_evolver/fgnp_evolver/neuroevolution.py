@@ -21,6 +21,7 @@ from fgnp_controller.nodes.network import WEIGHT_COUNT, WEIGHT_LIMIT
 import numpy as np
 
 from .evaluation import GA_STREAM
+from .optimizer import Optimizer
 
 DEFAULT_SIGMA = 0.5  # initial step size of the weights; they start at 0
 
@@ -94,3 +95,26 @@ def resumed_strategy(config, state):
         raise ReplayError("the checkpoint's fitness lists do not lead to its population: "
                           'it was not written by this run')
     return strategy
+
+
+class CmaesOptimizer(Optimizer):
+    """Arm (e) behind the loop's interface: CMA-ES asks and is told; no hill climbing."""
+
+    def __init__(self, config, state):
+        """Rebuild the strategy by replaying the state's fitness lists (never a pickle)."""
+        super().__init__(config, state)
+        self.strategy = resumed_strategy(config, state)
+
+    @classmethod
+    def initial_population(cls, config):
+        """Return CMA-ES's first networks as genomes, and its generator's state."""
+        strategy = NetworkStrategy(config)
+        return strategy.ask(), strategy.rng.bit_generator.state
+
+    def tell(self, population, fitnesses, state):
+        """Tell the fitness, keep it for a replay, and ask for the next generation."""
+        self.strategy.tell(fitnesses)
+        state.tells.append(fitnesses)
+        children = self.strategy.ask()
+        state.rng_state = self.strategy.rng.bit_generator.state
+        return children
