@@ -9,6 +9,7 @@ import time
 from conftest import REPO, wait_for
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
+from fgnp_sim.ros_qos import world_state_qos
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -42,8 +43,8 @@ def test_a_bad_genome_file_exits_2_with_one_line(tmp_path, content, words):
 
 def test_controller_and_sim_processes_run_an_episode(processes):
     ns = '/sys_pair'
-    # A one-step start-up episode: the controller picks it up (the simulator repeats its
-    # step 0 to each new subscriber) and is done with it before the test's own.
+    # A one-step start-up episode: the controller picks it up (a late joiner of world_state
+    # gets the pending state) and is done with it before the test's own.
     sim = processes.start('ros2', 'run', 'fgnp_sim', 'sim', '--ros-args', '-r',
                           f'__ns:={ns}', '-p', 'mode:=lockstep', '-p', 'max_steps:=1')
     controller = processes.start('ros2', 'run', 'fgnp_controller', 'run', '--genome',
@@ -55,23 +56,23 @@ def test_controller_and_sim_processes_run_an_episode(processes):
     executor.add_node(node)
     try:
         states = []
+        # Transient local, as the controller asks: the last state comes when it matches.
         node.create_subscription(WorldState, 'world_state', states.append,
-                                 QoSProfile(depth=2048, reliability=ReliabilityPolicy.RELIABLE))
+                                 world_state_qos(late_join=True))
         client = node.create_client(ResetEpisode, 'sim/reset')
 
         def spin(timeout):
             executor.spin_once(timeout_sec=timeout)
         wait_for(client.service_is_ready, 'sim/reset', spin)
         wait_for(lambda: node.count_subscribers('world_state') >= 2, 'the controller', spin)
-        # A state has come: this subscription is matched (the simulator repeats its pending
-        # state to each new subscriber), so it sees the whole episode below.
+        # A state has come: this subscription is matched, so it sees the whole episode below.
         wait_for(lambda: states, 'the first state', spin)
         future = client.call_async(ResetEpisode.Request(episode=1, seed=5, max_steps=120))
         wait_for(future.done, 'the reset', spin)
         wait_for(lambda: any(s.done and s.episode == 1 for s in states),
                  'the end of the episode', spin)
-        # Repeats (a subscriber that matched late) are dropped by their step, as nodes do.
-        assert sorted({s.step for s in states if s.episode == 1}) == list(range(121))
+        # Every step once: nothing is repeated on the topic.
+        assert [s.step for s in states if s.episode == 1] == list(range(121))
     finally:
         executor.remove_node(node)
         node.destroy_node()

@@ -34,8 +34,8 @@ class Rig:
 
     def __init__(self, namespace, controller_parameters):
         self.executor = SingleThreadedExecutor()
-        # The start-up episode lasts one step, so that a controller that picks it up (the
-        # simulator repeats its step 0 to each new subscriber) is done before the tests'.
+        # The start-up episode lasts one step, so that a controller that picks it up (a late
+        # joiner of world_state gets the pending state) is done before the tests'.
         self.sim = SimNode(namespace=namespace,
                            parameter_overrides=[Parameter('mode', value='lockstep'),
                                                 Parameter('max_steps', value=1)])
@@ -45,8 +45,9 @@ class Rig:
         for node in (self.sim, self.controller, self.node):
             self.executor.add_node(node)
         self.states, self.commands, self.active = [], [], []
+        # Transient local: a late observer still gets the start-up episode's last state.
         self.node.create_subscription(WorldState, 'world_state', self.states.append,
-                                      world_state_qos())
+                                      world_state_qos(late_join=True))
         self.node.create_subscription(Twist, 'cmd_vel', self.commands.append, 1000)
         self.node.create_subscription(ActiveNode, 'controller/active_node', self.active.append,
                                       1000)
