@@ -1,5 +1,6 @@
 """Faults: killed worker pairs, a killed evolver, signals, a lost cluster worker."""
 
+import contextlib
 import csv
 import json
 import os
@@ -26,16 +27,35 @@ def local_scores():
         return evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
 
 
+@contextlib.contextmanager
+def evolver_node(namespace):
+    """Yield an EvolverNode in a context of its own; destroy both after."""
+    from fgnp_evolver.evolver_node import EvolverNode
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = EvolverNode(namespace=namespace, context=context)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def assert_equal_to_local(scores, local_scores):
+    for ros, local in zip(scores, local_scores):
+        assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+
+
 @pytest.mark.parametrize('victim', [0, 1], ids=['simulator', 'controller'])
 def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchanged(
         victim, local_scores):
-    from fgnp_evolver.evolver_node import EvolverNode
     from fgnp_evolver.evaluation.ros import RosEvaluator
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = EvolverNode(namespace='/t_fault', context=context)
-    evaluator = RosEvaluator(node, workers=2, spawn=True, episode_timeout=5.0,
-                             prefix='fgnp_tf')
+    with evolver_node('/t_fault') as node:
+        _kill_mid_episode(RosEvaluator(node, workers=2, spawn=True, episode_timeout=5.0,
+                                       prefix='fgnp_tf'), victim, local_scores)
+
+
+def _kill_mid_episode(evaluator, victim, local_scores):
     try:
         pair = evaluator.pairs[0]
         doomed = evaluator.spawned_processes()[pair.namespace][victim]
@@ -53,53 +73,39 @@ def test_a_worker_killed_mid_episode_is_noticed_respawned_and_the_result_unchang
         assert doomed.poll() == -signal.SIGKILL
         assert evaluator.reruns >= 1
         assert evaluator.spawned_processes()[pair.namespace][victim] is not doomed  # respawned
-        for ros, local in zip(scores, local_scores):
-            assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+        assert_equal_to_local(scores, local_scores)
     finally:
         evaluator.close()
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
 
 
 def test_a_worker_killed_while_the_pairs_start_is_started_again(local_scores):
-    from fgnp_evolver.evolver_node import EvolverNode
     from fgnp_evolver.evaluation.ros import RosEvaluator
-    import threading
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = EvolverNode(namespace='/t_start_fault', context=context)
     spawn, killed = RosEvaluator._spawn, []
 
     def spawn_then_kill_the_first_simulator(self, namespace):
         children = spawn(self, namespace)
-        if not killed:  # a few seconds in: Python and rclpy are still starting up
+        if not killed:  # at once: before it could answer, whatever the machine's speed
             killed.append(children[0])
-            threading.Timer(2.0, lambda: os.killpg(children[0].pid, signal.SIGKILL)).start()
+            os.killpg(children[0].pid, signal.SIGKILL)
         return children
     RosEvaluator._spawn = spawn_then_kill_the_first_simulator
-    evaluator = None
     try:
-        evaluator = RosEvaluator(node, workers=2, spawn=True, prefix='fgnp_ts')
-        assert killed[0].poll() is not None  # it did die while starting
-        first = evaluator.spawned_processes()[evaluator.pairs[0].namespace][0]
-        assert first is not killed[0]  # and was started again
-        scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
-        for ros, local in zip(scores, local_scores):
-            assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+        with evolver_node('/t_start_fault') as node:
+            evaluator = RosEvaluator(node, workers=2, spawn=True, prefix='fgnp_ts')
+            try:
+                assert killed[0].poll() is not None  # it did die while starting
+                first = evaluator.spawned_processes()[evaluator.pairs[0].namespace][0]
+                assert first is not killed[0]  # and was started again
+                assert_equal_to_local(
+                    evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS), local_scores)
+            finally:
+                evaluator.close()
     finally:
         RosEvaluator._spawn = spawn
-        if evaluator is not None:
-            evaluator.close()
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
 
 
 def test_a_worker_frozen_mid_episode_has_its_episode_moved(local_scores):
-    from fgnp_evolver.evolver_node import EvolverNode
     from fgnp_evolver.evaluation.ros import RosEvaluator, WorkerPair
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = EvolverNode(namespace='/t_freeze', context=context)
     receive, frozen, running = WorkerPair.receive, [], {}
 
     def freeze_in_the_middle(self, msg):
@@ -110,27 +116,25 @@ def test_a_worker_frozen_mid_episode_has_its_episode_moved(local_scores):
             frozen.append(simulator)
     # Patched before the pairs subscribe: their callbacks are bound as they are made.
     WorkerPair.receive = freeze_in_the_middle
-    evaluator = None
     try:
-        # episode_timeout far beyond the test's own limit: only the stall rule ends the wait.
-        evaluator = running['evaluator'] = RosEvaluator(
-            node, workers=2, spawn=True, episode_timeout=3600.0, stall_timeout=2.0,
-            prefix='fgnp_tz')
-        scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
-        assert frozen and evaluator.reruns >= 1
-        assert evaluator.spawned_processes()['/fgnp_tz0'][0] is not frozen[0]  # replaced
-        for ros, local in zip(scores, local_scores):
-            assert ros.fitness == pytest.approx(local.fitness, rel=1e-9, abs=1e-9)
+        with evolver_node('/t_freeze') as node:
+            # episode_timeout far beyond the test's limit: only the stall rule ends the wait.
+            evaluator = running['evaluator'] = RosEvaluator(
+                node, workers=2, spawn=True, episode_timeout=3600.0, stall_timeout=2.0,
+                prefix='fgnp_tz')
+            try:
+                scores = evaluator.evaluate(sample_genomes(2), EPISODES, SETTINGS)
+                assert frozen and evaluator.reruns >= 1
+                assert evaluator.spawned_processes()['/fgnp_tz0'][0] is not frozen[0]
+                assert_equal_to_local(scores, local_scores)
+            finally:
+                evaluator.close()
     finally:
         WorkerPair.receive = receive
-        if evaluator is not None:
-            evaluator.close()
         for child in frozen:
             if child.poll() is None:  # never left stopped behind
                 os.killpg(child.pid, signal.SIGKILL)
                 child.wait()
-        node.destroy_node()
-        rclpy.try_shutdown(context=context)
 
 
 def evolve(*args, cwd):

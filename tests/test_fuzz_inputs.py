@@ -1,8 +1,9 @@
 """
-Fuzzed input classes of issue 13.
+Fuzzed input classes of issues 13 and 23.
 
 Numbers at and past float range, files that are not regular, YAML aliases, checkpoint
-shapes, byte-length limits, corner geometry.
+shapes, byte-length limits, corner geometry; experiment files and every numeric setting of an
+evolve config (issue 23).
 
 Each case gets a clear error or is used soundly: no traceback, no hang, no value that later
 breaks a node. Same profiles as test_fuzz.py (`make fuzz`: 10,000 cases per target).
@@ -264,3 +265,102 @@ def test_an_explicit_pose_inside_a_corner_triangle_is_refused(u, v, sx, sy):
     x, y = sx * (hl - u * s), sy * (hw - v * s)
     with pytest.raises(ResetError):
         world.reset(robot=Pose(0.0, 0.0, 0.0), ball=Pose(x, y))
+
+
+# -- round 3 (issue 23): experiment files and numeric settings --------------------------------
+
+def _shipped(name):
+    from ament_index_python.packages import get_package_share_directory
+    return os.path.join(get_package_share_directory('fgnp_evolver'), 'config', name)
+
+
+TINY_EXPERIMENT = read_yaml_mapping(_shipped(os.path.join('experiments', 'tiny.yaml')))
+EVOLVE_CONFIG = read_yaml_mapping(_shipped('evolve.yaml'))
+# What an experiment file is made of, good and bad: names that escape `--out`, seeds of the
+# wrong kind or repeated, counts past every bound, the wrong types.
+EXPERIMENT_VALUES = st.sampled_from([
+    '../up', '/abs', 'a/b', '..', '', 'x' * 300, 'ok_name', True, False, None, 0, -1, 1.5,
+    10 ** 12, [1], [1, 1], [True], {}, {'kind': 'evolve'}, {'kind': 'rules', 'genome': 'x'},
+    {'kind': 'evolve', 'genome': '/etc/passwd'}, {'kind': 'evolve', 'config': '../evolve.yaml'},
+]) | JSON
+
+
+@st.composite
+def mutated_experiments(draw):
+    document = copy.deepcopy(TINY_EXPERIMENT)
+    for _ in range(draw(st.integers(1, 3))):
+        places = list(paths(document))[1:]
+        path = draw(st.sampled_from(places))
+        parent = document
+        for key in path[:-1]:
+            parent = parent[key]
+        # A copy: sampled_from gives the same object each time, and a shared mapping
+        # mutated again would come to hold itself.
+        value = copy.deepcopy(draw(EXPERIMENT_VALUES))
+        if isinstance(parent, dict) and draw(st.booleans()):
+            parent[draw(st.sampled_from(['../x', 'a/b', 'extra', path[-1]]))] = value
+        else:
+            parent[path[-1]] = value
+    return document
+
+
+@given(st.data())
+def test_any_experiment_file_is_refused_in_one_line_or_safe_to_run(tmp_path_factory, data):
+    import yaml
+    from fgnp_evolver.experiment import load_experiment
+    document = data.draw(mutated_experiments())
+    path = tmp_path_factory.mktemp('experiment') / 'experiment.yaml'
+    path.write_text(yaml.safe_dump(document))
+    try:
+        config = load_experiment(str(path))
+    except ConfigError as error:
+        message = str(error)
+        assert '\n' not in message and len(message) < 1000, message[:1000]
+        return
+    # Accepted: plain arm names (nothing written outside --out), unique integer seeds,
+    # bounded counts.
+    assert all(name and '/' not in name and name not in ('.', '..')
+               for name in config['arms'])
+    seeds = config['seeds']
+    assert len(set(seeds)) == len(seeds) and not any(isinstance(s, bool) for s in seeds)
+    assert 1 <= config['held_out']['episodes'] <= 100000
+
+
+def _numeric_paths(value, prefix=()):
+    if isinstance(value, bool):
+        return
+    if isinstance(value, (int, float)):
+        yield prefix
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            yield from _numeric_paths(item, prefix + (key,))
+    elif isinstance(value, list):
+        for index, item in enumerate(value):
+            yield from _numeric_paths(item, prefix + (index,))
+
+
+def _finite_numbers(value):
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, dict):
+        return all(_finite_numbers(v) for v in value.values())
+    if isinstance(value, list):
+        return all(_finite_numbers(v) for v in value)
+    return True
+
+
+@given(st.sampled_from(list(_numeric_paths(EVOLVE_CONFIG))),
+       st.floats(allow_nan=True, allow_infinity=True) | st.integers(-10 ** 20, 10 ** 20))
+def test_any_number_of_an_evolve_config_is_refused_or_finite_and_in_range(path, number):
+    config = copy.deepcopy(EVOLVE_CONFIG)
+    parent = config
+    for key in path[:-1]:
+        parent = parent[key]
+    parent[path[-1]] = number
+    try:
+        checked = validate(config, 'the fuzzed config')
+    except ConfigError as error:
+        message = str(error)
+        assert '\n' not in message and len(message) < 1000, message[:1000]
+        return
+    assert _finite_numbers(checked)

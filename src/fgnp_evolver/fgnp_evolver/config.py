@@ -219,6 +219,15 @@ def merge(base, override):
     return result
 
 
+_PLAIN_KEY = re.compile(r'^[A-Za-z0-9_-]+$')
+
+
+def path_text(parts):
+    """Return a config path as `a.b.0`, a key that is not a plain name quoted (one line)."""
+    return '.'.join(str(p) if isinstance(p, int) or _PLAIN_KEY.match(str(p)) else repr(p)
+                    for p in parts) or '(top level)'
+
+
 def _not_finite(value, path=()):
     # The path of the first number that is NaN or infinite (JSON Schema's ranges let NaN
     # through: every comparison with it is false), or None.
@@ -237,13 +246,13 @@ def validate(config, source='config'):
     """Check a config mapping against the schema and its cross-field rules."""
     where = _not_finite(config)
     if where is not None:
-        raise ConfigError(f"{source}: {'.'.join(map(str, where)) or '(top level)'}: every "
-                          'number of a config is finite, got a NaN or an infinity')
+        raise ConfigError(f'{source}: {path_text(where)}: every number of a config is '
+                          'finite, got a NaN or an infinity')
     error = jsonschema.exceptions.best_match(
         jsonschema.Draft202012Validator(SCHEMA).iter_errors(config))
     if error is not None:
-        where = '.'.join(str(p) for p in error.absolute_path) or '(top level)'
-        raise ConfigError(f'{source}: {where}: {schema_message(error)}')
+        raise ConfigError(f'{source}: {path_text(error.absolute_path)}: '
+                          f'{schema_message(error)}')
     low, high = config.get('genome', {}).get('time_range', [1, 1])
     if low > high:
         raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')
@@ -259,7 +268,8 @@ def validate(config, source='config'):
     for kind, sets in config.get('genome', {}).get('judgement_sets', {}).items():
         problem = judgement_sets_problem(kind, sets)
         if problem:
-            raise ConfigError(f'{source}: genome.judgement_sets.{kind}: {problem}')
+            raise ConfigError(f"{source}: {path_text(('genome', 'judgement_sets', kind))}: "
+                              f'{problem}')
     problem = world_problem(config.get('world', {}))
     if problem:
         raise ConfigError(f'{source}: world: {problem}')

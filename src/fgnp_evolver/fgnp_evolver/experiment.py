@@ -26,7 +26,7 @@ from fgnp_controller import genome as genomes
 from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atomic
 
 from . import baselines
-from .config import (ConfigError, default_config_path, load_config, merge, overlay,
+from .config import (ConfigError, default_config_path, load_config, merge, overlay, path_text,
                      read_yaml_mapping, shipped_config_path, validate)
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
 from .evolution import chosen, evolve, Reporter, score_dict
@@ -81,8 +81,8 @@ def load_experiment(path):
     error = jsonschema.exceptions.best_match(
         jsonschema.Draft202012Validator(EXPERIMENT_SCHEMA).iter_errors(config))
     if error is not None:
-        where = '.'.join(str(p) for p in error.absolute_path) or '(top level)'
-        raise ConfigError(f'{path}: {where}: {schema_message(error)}')
+        raise ConfigError(f'{path}: {path_text(error.absolute_path)}: '
+                          f'{schema_message(error)}')
     for name, arm in config['arms'].items():
         if arm['kind'] == 'evolve' and 'genome' not in arm and 'config' not in arm:
             raise ConfigError(f'{path}: arms.{name}: an evolving arm names a genome or a '
