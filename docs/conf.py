@@ -15,3 +15,15 @@ autodoc_member_order = 'bysource'
 autodoc_default_options = {'members': True, 'undoc-members': False}
 # Pages link to files of the repository outside docs/ (results, configs): not documents.
 suppress_warnings = ['myst.xref_missing']
+
+
+def _plain_docstring(app, what, name, obj, options, lines):
+    # The docstrings are plain text in the ROS 2 Python style (pep257), not reStructuredText:
+    # shown as written, they never trip the RST parser.
+    if lines:
+        lines[:] = ['::', ''] + ['    ' + line for line in lines] + ['']
+
+
+def setup(app):
+    """Register the docstring filter."""
+    app.connect('autodoc-process-docstring', _plain_docstring)
