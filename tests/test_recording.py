@@ -9,6 +9,7 @@ import signal
 from conftest import REPO, wait_for
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
+from fgnp_sim.ros_qos import world_state_qos
 from geometry_msgs.msg import Twist
 from mcap_ros2.reader import read_ros2_messages
 import pytest
@@ -45,12 +46,17 @@ def read_with_mcap(path, topic):
     return [m.ros_msg for m in read_ros2_messages(mcap_file, topics=[topic])]
 
 
+def start_recorder(processes, bag, namespace, *topics, **kwargs):
+    """Start `ros2 run fgnp_sim record` into `bag` in `namespace` (default topics: none given)."""
+    return processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag), *topics,
+                           '--ros-args', '-r', f'__ns:={namespace}', **kwargs)
+
+
 def test_recorder_writes_exactly_what_was_published_and_finishes_on_sigterm(ros, processes,
                                                                             tmp_path):
     node, executor = ros
     bag = tmp_path / 'bag'
-    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
-                               'world_state', 'cmd_vel', '--ros-args', '-r', '__ns:=/rec1')
+    recorder = start_recorder(processes, bag, '/rec1', 'world_state', 'cmd_vel')
     reliable = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
     states = node.create_publisher(WorldState, '/rec1/world_state', reliable)
     commands = node.create_publisher(Twist, '/rec1/cmd_vel', reliable)
@@ -96,8 +102,7 @@ def test_a_recorder_stopped_right_after_a_burst_writes_every_acknowledged_messag
     # backlog to write: it drains until the messages stop coming, not for a fixed moment.
     node, executor = ros
     bag = tmp_path / 'bag'
-    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
-                               'world_state', '--ros-args', '-r', '__ns:=/rec_burst')
+    recorder = start_recorder(processes, bag, '/rec_burst', 'world_state')
     states = node.create_publisher(WorldState, '/rec_burst/world_state',
                                    QoSProfile(depth=4000, reliability=ReliabilityPolicy.RELIABLE))
     wait_for(states.get_subscription_count, 'the recorder to subscribe',
@@ -115,8 +120,7 @@ def test_the_mcap_file_has_the_ros2_profile_and_schemas(ros, processes, tmp_path
     from mcap.reader import make_reader
     node, executor = ros
     bag = tmp_path / 'bag'
-    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
-                               '--ros-args', '-r', '__ns:=/rec2')
+    recorder = start_recorder(processes, bag, '/rec2')
     pub = node.create_publisher(WorldState, '/rec2/world_state',
                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
     wait_for(lambda: pub.get_subscription_count(), 'the recorder',
@@ -157,16 +161,19 @@ def test_controller_run_with_record_records_its_namespace(ros, processes, tmp_pa
                                  '--record', str(bag), '--ros-args', '-r', '__ns:=/rec3',
                                  '-p', 'auto_reset:=false')
     client = node.create_client(ResetEpisode, '/rec3/sim/reset')
-    done = []
+    done, started = [], []
+    # Transient local, as the controller asks: the start-up episode's last state comes too.
     node.create_subscription(WorldState, '/rec3/world_state',
-                             lambda m: done.append(m) if m.done and m.episode else None,
-                             QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+                             lambda m: (done if m.episode else started).append(m)
+                             if m.done else None, world_state_qos(late_join=True))
 
     def spin(timeout):
         executor.spin_once(timeout_sec=timeout)
     wait_for(client.service_is_ready, 'the simulator', spin)
     wait_for(lambda: node.count_subscribers('/rec3/controller/active_node') >= 1,
              'the recorder on active_node', spin)
+    # The start-up episode's step 1 exists only once the controller answered its step 0.
+    wait_for(lambda: started, 'the controller on the start-up episode', spin)
     future = client.call_async(ResetEpisode.Request(episode=1, seed=2, max_steps=90))
     wait_for(lambda: done, 'the episode', spin)
     # A second, short episode: its end comes after the first one's on every reader.
@@ -243,8 +250,7 @@ def test_the_default_topics_are_recorded_in_both_usual_environments(ros, process
     node, executor = ros
     bag = tmp_path / 'bag'
     ns = f"/rec_env{'1' if environment == 'env.sh' else '2'}"
-    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
-                               '--ros-args', '-r', f'__ns:={ns}', env=env)
+    recorder = start_recorder(processes, bag, ns, env=env)
     reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
     commands = node.create_publisher(Twist, f'{ns}/cmd_vel', reliable)
 
@@ -269,8 +275,7 @@ def test_a_killed_recording_is_recovered_losing_at_most_the_last_second(
     import time
     node, executor = ros
     bag = tmp_path / 'killed_bag'
-    recorder = processes.start('ros2', 'run', 'fgnp_sim', 'record', '-o', str(bag),
-                               'cmd_vel', '--ros-args', '-r', '__ns:=/rec_kill')
+    recorder = start_recorder(processes, bag, '/rec_kill', 'cmd_vel')
     commands = node.create_publisher(Twist, '/rec_kill/cmd_vel', QoSProfile(
         depth=1000, reliability=ReliabilityPolicy.RELIABLE))
 
