@@ -11,6 +11,7 @@ import signal
 
 from conftest import REPO, wait_for
 from fgnp_msgs.msg import WorldState
+from fgnp_sim.ros_qos import world_state_qos
 from nav_msgs.msg import Odometry
 import pytest
 import rclpy
@@ -43,9 +44,18 @@ class Observer:
 
     def collect(self, msg_type, topic, qos=None):
         received = []
-        self.node.create_subscription(msg_type, topic, received.append, qos or QoSProfile(
-            depth=2048, reliability=ReliabilityPolicy.RELIABLE))
+        if qos is None:  # world_state as the controller asks for it: a late match gets the last
+            qos = world_state_qos(late_join=True) if msg_type is WorldState else QoSProfile(
+                depth=2048, reliability=ReliabilityPolicy.RELIABLE)
+        self.node.create_subscription(msg_type, topic, received.append, qos)
         return received
+
+    def settle(self, topics):
+        """Wait until the graph shows a publisher on each topic, then a second more."""
+        self.wait(lambda: all(self.node.get_publishers_info_by_topic(t) for t in topics),
+                  f'publishers on {topics}')
+        for _ in range(20):  # the subscriptions match shortly after the graph shows them
+            self.spin(0.05)
 
     def close(self):
         self.executor.remove_node(self.node)
@@ -111,8 +121,9 @@ def test_tf_carries_the_robot_where_odom_says_at_every_step(observer, processes)
     # The root namespace, as a user starts one simulator: the frames are on /tf itself.
     tf, odometry = observer.collect(TFMessage, '/tf'), observer.collect(Odometry, '/odom')
     states = observer.collect(WorldState, '/world_state')
-    children = [sim(processes, '/', 'mode:=lockstep', 'max_steps:=80'),
-                controller(processes, '/', 'auto_reset:=false')]
+    children = [sim(processes, '/', 'mode:=lockstep', 'max_steps:=80')]
+    observer.settle(['/tf', '/odom', '/world_state'])  # matched before the episode moves
+    children.append(controller(processes, '/', 'auto_reset:=false'))
     observer.wait(lambda: any(s.done for s in states), 'the start-up episode')
     observer.wait(lambda: len(odometry) >= 80 and len(tf) >= 80, 'odom and tf of each step')
     stop_cleanly(processes, *reversed(children))
@@ -164,7 +175,7 @@ def test_twenty_pairs_started_at_the_same_instant_each_play_their_episode(
         observer.node.create_subscription(
             WorldState, f'/fit_s{k}/world_state',
             lambda m, k=k: done.setdefault(k, m.step) if m.done else None,
-            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+            world_state_qos(late_join=True))
     children = []
     for k in range(count):
         children.append(sim(processes, f'/fit_s{k}', 'mode:=lockstep', 'max_steps:=30',
@@ -180,6 +191,7 @@ def test_a_renamed_simulator_says_so_and_a_remap_reaches_it(observer, processes)
               for ns in ('/fit_r0', '/fit_r1')}
     sims = [sim(processes, ns, 'mode:=lockstep', 'max_steps:=20', node_name='field_sim')
             for ns in states]
+    observer.settle([f'{ns}/world_state' for ns in states])
     plain = controller(processes, '/fit_r0', 'idle_reset:=0.5')
     remapped = controller(processes, '/fit_r1', 'idle_reset:=0.5',
                           remaps=['sim/reset:=field_sim/reset'])
@@ -199,8 +211,9 @@ def test_both_velocity_types_drive_and_a_mismatch_is_said_by_both_nodes(observer
     flag = f'use_stamped_velocity:={str(stamped).lower()}'
     ns = f'/fit_v{int(stamped)}'
     states = observer.collect(WorldState, f'{ns}/world_state')
-    children = [sim(processes, ns, 'mode:=lockstep', 'max_steps:=50', flag),
-                controller(processes, ns, 'auto_reset:=false', flag)]
+    children = [sim(processes, ns, 'mode:=lockstep', 'max_steps:=50', flag)]
+    observer.settle([f'{ns}/world_state'])  # it sees the episode from its first step
+    children.append(controller(processes, ns, 'auto_reset:=false', flag))
     observer.wait(lambda: any(s.done for s in states), 'an episode driven')
     assert math.hypot(states[-1].robot.x - states[0].robot.x,
                       states[-1].robot.y - states[0].robot.y) > 0.05
@@ -226,8 +239,7 @@ def test_a_lockstep_controller_that_joins_late_gets_the_pending_state_once(obser
     # joiner, and an outside subscriber never sees any state twice.
     states = observer.collect(WorldState, '/fit_late/world_state')
     simulator = sim(processes, '/fit_late', 'mode:=lockstep', 'max_steps:=25')
-    publishers = observer.node.get_publishers_info_by_topic
-    observer.wait(lambda: publishers('/fit_late/world_state'), 'the simulator')
+    observer.settle(['/fit_late/world_state'])
     extra = [Observer(f'fit_joiner_{k}') for k in range(3)]  # subscribers that join later
     try:
         for joiner in extra:
