@@ -34,7 +34,7 @@ def sample_genomes(count=3):
     return [example] + [genomes.random_genome(config['instances'], rng,
                                               tuple(config['time_range']))
                         for _ in range(count - 2)] + \
-        [network_genome(rng.normal(0.0, 0.5, WEIGHT_COUNT), {})]
+        [network_genome(rng.normal(0.0, 0.5, WEIGHT_COUNT))]
 
 
 EPISODES = episodes_for(5, TRAIN_STREAM, 0, 2, STEPS)

@@ -22,6 +22,7 @@ from fgnp_evolver.evaluation.local import LocalEvaluator
 from fgnp_evolver.evolution import evolve
 from fgnp_evolver.run_directory import load_checkpoint, prepare, RunDirectoryError, \
     RunDirectoryReporter
+from fgnp_evolver.settings import RunSettings
 from fgnp_sim.observation import observe
 from fgnp_sim.parameters import WorldConfig
 from fgnp_sim.world import Pose, ResetError, World
@@ -173,7 +174,7 @@ def test_yaml_aliases_are_refused_before_they_expand(tmp_path_factory, data):
 @pytest.fixture(scope='module')
 def checkpoint(tmp_path_factory):
     directory = tmp_path_factory.mktemp('run')
-    config = validate(merge(load_config(), {
+    config = RunSettings.from_config(merge(load_config(), {
         'generations': 2, 'population': 6, 'episodes': 1, 'steps': 20, 'seed': 3,
         'hill_climbing': {'top': 1, 'every': 1, 'stagnation': 1, 'budget': 2},
         'validation': {'top': 2, 'episodes': 1}, 'test': {'elites': 1, 'episodes': 1},
@@ -211,7 +212,7 @@ def test_damaged_checkpoints_are_refused_with_their_path_or_resume(
         assert len(message) < 1000, message[:1000]
         return
     # Accepted: it is whole enough to run one more generation.
-    config = dict(config, generations=state.generation + 1)
+    config = config.changed({'generations': state.generation + 1})
     with LocalEvaluator(1) as evaluator:
         evolve(config, evaluator, state)
 

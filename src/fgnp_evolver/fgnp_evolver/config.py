@@ -12,6 +12,7 @@ import math
 import os
 import re
 
+from fgnp_controller.genome import DEFAULT_MODEL, DEFAULT_STEERING_GAIN
 from fgnp_controller.jsonio import read_limited, schema_message
 import jsonschema
 import yaml
@@ -28,6 +29,15 @@ def _numbers(count, minimum=None):
     return {'type': 'array', 'items': item, 'minItems': count, 'maxItems': count}
 
 
+# The controller's test mode (held-out episodes): epsilon-greedy with online learning, as
+# the paper's; shared by the evolve config's `test`, an experiment's `held_out` and a
+# sensitivity run's `episodes`.
+TEST_MODE_PROPERTIES = {
+    'learn': {'type': 'boolean', 'default': True},
+    'epsilon': dict(_NUM, minimum=0, maximum=1, default=0.05)}
+
+# The evolve config. `default` is what a key that is absent means, the one place a default
+# is written (fgnp_evolver.settings reads the config with them).
 SCHEMA = {
     'type': 'object',
     'additionalProperties': False,
@@ -39,32 +49,38 @@ SCHEMA = {
         'episodes': dict(_INT, minimum=1, maximum=1000),
         'steps': dict(_INT, minimum=1, maximum=1000000),
         'selection': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'tournament_size': dict(_INT, minimum=1, maximum=1000)}},
-        'mutation_probability': dict(_NUM, minimum=0, maximum=1),
-        'crossover_probability': dict(_NUM, minimum=0, maximum=1),
+            'tournament_size': dict(_INT, minimum=1, maximum=1000, default=5)}},
+        'mutation_probability': dict(_NUM, minimum=0, maximum=1, default=0.1),
+        'crossover_probability': dict(_NUM, minimum=0, maximum=1, default=0.5),
+        # Absent: no hill climbing (a 0 in top or budget, or in both every and stagnation).
         'hill_climbing': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'top': dict(_INT, minimum=0, maximum=1000),
-            'every': dict(_INT, minimum=0, maximum=100000),
-            'stagnation': dict(_INT, minimum=0, maximum=100000),
-            'budget': dict(_INT, minimum=0, maximum=100000)}},
+            'top': dict(_INT, minimum=0, maximum=1000, default=0),
+            'every': dict(_INT, minimum=0, maximum=100000, default=0),
+            'stagnation': dict(_INT, minimum=0, maximum=100000, default=0),
+            'budget': dict(_INT, minimum=0, maximum=100000, default=0)}},
         'genome': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'instances': {'type': 'object', 'minProperties': 1,
+            # Absent: no node set (CMA-ES needs none; Algorithm 2 refuses to start).
+            'instances': {'type': 'object', 'minProperties': 1, 'default': {},
                           'additionalProperties': dict(_INT, minimum=0, maximum=1000)},
             'time_range': {'type': 'array', 'items': dict(_INT, minimum=1, maximum=100000),
-                           'minItems': 2, 'maxItems': 2},
-            'fuzzy_rl_model': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,100}$'},
+                           'minItems': 2, 'maxItems': 2, 'default': [1, 5]},
+            'fuzzy_rl_model': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,100}$',
+                               'default': DEFAULT_MODEL},
             # Fuzzy sets of judgement types, in the judged unit (m, rad), replacing the
             # type's default: a list of {name, points: [a, b, c]}, one branch each.
-            'judgement_sets': {'type': 'object', 'maxProperties': 100, 'additionalProperties': {
+            'judgement_sets': {'type': 'object', 'maxProperties': 100, 'default': {},
+                               'additionalProperties': {
                 'type': 'array', 'minItems': 1, 'maxItems': 64, 'items': {
                     'type': 'object', 'additionalProperties': False,
                     'required': ['name', 'points'], 'properties': {
                         'name': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,64}$'},
                         'points': _numbers(3)}}}},
-            'steering_gain': dict(_NUM, exclusiveMinimum=0, maximum=1000)}},
+            'steering_gain': dict(_NUM, exclusiveMinimum=0, maximum=1000,
+                                  default=DEFAULT_STEERING_GAIN)}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
-        'world': {'type': 'object'},
+        'world': {'type': 'object', 'default': {}},
+        # Algorithm 1's thresholds; absent ones: fgnp_evolver.fitness.FitnessConfig's.
         'fitness': {'type': 'object', 'additionalProperties': False, 'properties': {
             'speed_levels': _numbers(4),
             'ball_distances_cm': _numbers(3, 0),
@@ -72,32 +88,33 @@ SCHEMA = {
             'adjustments': _numbers(6),
             'pursuit_every_step': {'type': 'boolean'},
             'moving_away_tolerance_cm': dict(_NUM, minimum=0, maximum=100)}},
+        # Absent: no validation (best.json is the best training score). Top and episodes
+        # are at least 1: without validation no figure could be called one.
         'validation': {'type': 'object', 'additionalProperties': False, 'properties': {
-            # Both at least 1: without validation no figure could be called one.
-            'top': dict(_INT, minimum=1, maximum=100000),
-            'episodes': dict(_INT, minimum=1, maximum=100000),
-            'finalists': dict(_INT, minimum=1, maximum=1000),
-            'pick_episodes': dict(_INT, minimum=0, maximum=100000)}},
+            'top': dict(_INT, minimum=1, maximum=100000, default=10),
+            'episodes': dict(_INT, minimum=1, maximum=100000, default=10),
+            'finalists': dict(_INT, minimum=1, maximum=1000, default=5),
+            'pick_episodes': dict(_INT, minimum=0, maximum=100000, default=0)}},
         'test': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'elites': dict(_INT, minimum=0, maximum=1000),
-            'episodes': dict(_INT, minimum=0, maximum=100000),
-            'learn': {'type': 'boolean'},
-            'epsilon': dict(_NUM, minimum=0, maximum=1)}},
-        'backend': {'enum': ['local', 'ros', 'cluster']},
-        'workers': dict(_INT, minimum=0, maximum=1024),
+            'elites': dict(_INT, minimum=0, maximum=1000, default=5),
+            'episodes': dict(_INT, minimum=0, maximum=100000, default=10),
+            **TEST_MODE_PROPERTIES}},
+        'backend': {'enum': ['local', 'ros', 'cluster'], 'default': 'local'},
+        'workers': dict(_INT, minimum=0, maximum=1024, default=0),
         'ros': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'workers': dict(_INT, minimum=1, maximum=256),
-            'episode_timeout': dict(_NUM, exclusiveMinimum=0, maximum=86400),
-            'stall_timeout': dict(_NUM, exclusiveMinimum=0, maximum=86400),
-            'max_reruns': dict(_INT, minimum=0, maximum=1000)}},
+            'workers': dict(_INT, minimum=1, maximum=256, default=2),
+            'episode_timeout': dict(_NUM, exclusiveMinimum=0, maximum=86400, default=60.0),
+            'stall_timeout': dict(_NUM, exclusiveMinimum=0, maximum=86400, default=5.0),
+            'max_reruns': dict(_INT, minimum=0, maximum=1000, default=5)}},
         'cluster': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'address': {'type': 'string', 'maxLength': 1000},
-            'workers': dict(_INT, minimum=1, maximum=1024)}},
+            'address': {'type': 'string', 'maxLength': 1000, 'default': ''},
+            'workers': dict(_INT, minimum=1, maximum=1024, default=2)}},
         # gnp: Algorithm 2's operators on GNP genomes; cmaes: arm (e), CMA-ES over the
         # weights of a fixed network (fgnp_evolver.neuroevolution).
-        'optimizer': {'enum': ['gnp', 'cmaes']},
+        'optimizer': {'enum': ['gnp', 'cmaes'], 'default': 'gnp'},
         'cmaes': {'type': 'object', 'additionalProperties': False, 'properties': {
-            'sigma': dict(_NUM, exclusiveMinimum=0, maximum=100)}},
+            # The initial step size of the weights (they start at 0).
+            'sigma': dict(_NUM, exclusiveMinimum=0, maximum=100, default=0.5)}},
     },
 }
 

@@ -27,10 +27,9 @@ import time
 import numpy as np
 
 from . import ga
-from .evaluation import (episodes_for, EvaluationSettings, TEST_STREAM, TRAIN_STREAM,
-                         VALIDATION_STREAM)
-from .fitness import FitnessConfig
+from .evaluation import episodes_for, TEST_STREAM, TRAIN_STREAM, VALIDATION_STREAM
 from .optimizer import optimizer_class
+from .settings import Validation
 
 ELITES_KEPT = 5  # elite genome files written after every generation
 
@@ -66,34 +65,22 @@ def score_dict(score):
             'speed_share': score.speed_share}
 
 
-def settings_from_config(config, test=False):
-    """Return the EvaluationSettings of training (or of the held-out test)."""
-    fitness = FitnessConfig(**config.get('fitness', {}))
-    world = dict(config.get('world', {}))
-    if test:
-        test_config = config.get('test', {})
-        return EvaluationSettings(fitness=fitness, world=world,
-                                  learn=test_config.get('learn', True),
-                                  epsilon=test_config.get('epsilon', 0.05))
-    return EvaluationSettings(fitness=fitness, world=world)
-
-
-def initial_state(config):
+def initial_state(settings):
     """Return generation 0: the optimizer's first population, drawn from the run seed."""
-    population, rng_state = optimizer_class(config).initial_population(config)
+    population, rng_state = optimizer_class(settings).initial_population(settings)
     return EvolutionState(0, population, rng_state)
 
 
 class Reporter:
     """Hooks around the loop; every method is optional."""
 
-    def start(self, config, state):
-        """Begin (or resume) at `state.generation`."""
+    def start(self, settings, state):
+        """Begin (or resume) at `state.generation`, of a run of RunSettings `settings`."""
 
-    def generation(self, config, state, row):
+    def generation(self, settings, state, row):
         """Record a generation that was evaluated (the next is bred); `row` is its history."""
 
-    def finish(self, config, state):
+    def finish(self, settings, state):
         """Close after the last generation."""
 
 
@@ -107,21 +94,20 @@ def pick_key(candidate):
     return (candidate.get('validation_wall_contacts', 0) == 0, best_validation(candidate))
 
 
-def validation_episodes(config):
+def validation_episodes(settings):
     """Return the run's validation episodes (the same every generation), maybe none."""
-    validation = config.get('validation', {})
-    if not validation.get('top', 0) or not validation.get('episodes', 0):
+    if settings.validation is None:
         return []
-    return episodes_for(config['seed'], VALIDATION_STREAM, 0, validation['episodes'],
-                        config['steps'])
+    return episodes_for(settings.seed, VALIDATION_STREAM, 0, settings.validation.episodes,
+                        settings.steps)
 
 
-def pick_episodes(config):
+def pick_episodes(settings):
     """Return the episodes the finalists play for the final pick, maybe none."""
-    count = config.get('validation', {}).get('pick_episodes', 0)
-    if not validation_episodes(config) or not count:
+    if settings.validation is None or not settings.validation.pick_episodes:
         return []
-    return episodes_for(config['seed'], VALIDATION_STREAM, 1, count, config['steps'])
+    return episodes_for(settings.seed, VALIDATION_STREAM, 1,
+                        settings.validation.pick_episodes, settings.steps)
 
 
 def _keep_finalists(finalists, candidates, count):
@@ -139,7 +125,7 @@ def chosen(state):
     return state.picked or state.best
 
 
-def final_pick(config, state, evaluator):
+def final_pick(settings, state, evaluator):
     """
     Play the finalists on the pick episodes; make the first by pick_key `state.picked`.
 
@@ -148,11 +134,11 @@ def final_pick(config, state, evaluator):
     the best so far). The pick's episodes are not counted in `state.evaluations`, which a
     longer run resumed from here goes on counting as an uninterrupted one.
     """
-    episodes = pick_episodes(config)
+    episodes = pick_episodes(settings)
     if not state.finalists or not episodes:
         return state
     scores = evaluator.evaluate([f['genome'] for f in state.finalists], episodes,
-                                settings_from_config(config))
+                                settings.evaluation())
     rows = [{'finalist': k + 1, 'generation': f['generation'],
              'validation_fitness': f['validation'],
              'validation_wall_contacts': f['validation_wall_contacts'],
@@ -168,30 +154,30 @@ def final_pick(config, state, evaluator):
     return state
 
 
-def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
-    """Run (or continue) an evolution to `config['generations']`; return the final state."""
-    state = state or initial_state(config)
+def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
+    """Run (or continue) an evolution of RunSettings to its generations; the final state."""
+    state = state or initial_state(settings)
     # Algorithm 2's GA or arm (e)'s CMA-ES (`fgnp_evolver.optimizer`): the loop below is
     # the same for both.
-    optimizer = optimizer_class(config)(config, state)
-    validation = validation_episodes(config)
-    validation_top = config.get('validation', {}).get('top', 0) if validation else 0
-    finalists = config.get('validation', {}).get('finalists', 5)
-    settings = settings_from_config(config)
+    optimizer = optimizer_class(settings)(settings, state)
+    validation = validation_episodes(settings)
+    finalists = settings.validation.finalists if settings.validation else \
+        Validation.finalists
+    training = settings.evaluation()
     started = clock()
     for reporter in reporters:
-        reporter.start(config, state)
-    while state.generation < config['generations']:
+        reporter.start(settings, state)
+    while state.generation < settings.generations:
         g = state.generation
         state.picked, state.pick = None, []  # a longer run picks again at its end
-        episodes = episodes_for(config['seed'], TRAIN_STREAM, g, config['episodes'],
-                                config['steps'])
+        episodes = episodes_for(settings.seed, TRAIN_STREAM, g, settings.episodes,
+                                settings.steps)
         population = state.population
-        scores = list(evaluator.evaluate(population, episodes, settings))
+        scores = list(evaluator.evaluate(population, episodes, training))
         state.evaluations += len(population) * len(episodes)
         population, scores, used = optimizer.improve(
             g, population, scores,
-            lambda candidates: evaluator.evaluate(candidates, episodes, settings), state)
+            lambda candidates: evaluator.evaluate(candidates, episodes, training), state)
         state.evaluations += used * len(episodes)
         fitnesses = [s.fitness for s in scores]
         order = ga.ranking(fitnesses)
@@ -199,8 +185,8 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
         if validation:
             # The top by training fitness, scored on the validation episodes; the first of
             # them by pick_key (the earlier rank on a tie) competes with the best so far.
-            ranks = order[:validation_top]
-            checked = evaluator.evaluate([population[i] for i in ranks], validation, settings)
+            ranks = order[:settings.validation.top]
+            checked = evaluator.evaluate([population[i] for i in ranks], validation, training)
             state.evaluations += len(ranks) * len(validation)
             candidates = [{'genome': population[i], 'generation': g,
                            'validation': score.fitness,
@@ -230,22 +216,27 @@ def evolve(config, evaluator, state=None, reporters=(), clock=time.monotonic):
                'evaluations': state.evaluations,
                'elapsed_s': round(elapsed, 3)}
         state.history.append(row)
-        keep = max(ELITES_KEPT, config.get('test', {}).get('elites', 0))
+        keep = max(ELITES_KEPT, settings.test.elites)
         state.elites = [{'genome': population[i], 'generation': g, **score_dict(scores[i])}
                         for i in order[:keep]]
         # Bred even after the last generation, so a resume with more generations goes on.
         state.population = optimizer.tell(population, fitnesses, state)
         state.generation = g + 1
-        if state.generation == config['generations']:
-            final_pick(config, state, evaluator)
+        if state.generation == settings.generations:
+            final_pick(settings, state, evaluator)
         for reporter in reporters:
-            reporter.generation(config, state, row)
+            reporter.generation(settings, state, row)
     for reporter in reporters:
-        reporter.finish(config, state)
+        reporter.finish(settings, state)
     return state
 
 
-def held_out_test(config, state, evaluator):
+def held_out_episodes(settings):
+    """Return the run's held-out test episodes (a seed stream of their own)."""
+    return episodes_for(settings.seed, TEST_STREAM, 0, settings.test.episodes, settings.steps)
+
+
+def held_out_test(settings, state, evaluator):
     """
     Play `best.json` and the last generation's top elites on held-out episodes (test mode).
 
@@ -253,17 +244,13 @@ def held_out_test(config, state, evaluator):
     fitness, and the test fitness with the behaviour figures (wall contacts, share of steps
     within 15 cm of a wall, mean distance to the ball, share within 10 cm, speed matched).
     """
-    test = config.get('test', {})
-    count = test.get('elites', 5)
-    episodes_count = test.get('episodes', 10)
-    elites = state.elites[:count]
-    if not episodes_count or state.best is None:
+    elites = state.elites[:settings.test.elites]
+    if not settings.test.episodes or state.best is None:
         return []
-    episodes = episodes_for(config['seed'], TEST_STREAM, 0, episodes_count, config['steps'])
     tested = [('best', chosen(state))] + list(enumerate(elites, start=1))
-    scores = evaluator.evaluate([entry['genome'] for _, entry in tested], episodes,
-                                settings_from_config(config, test=True))
+    scores = evaluator.evaluate([entry['genome'] for _, entry in tested],
+                                held_out_episodes(settings), settings.evaluation(test=True))
     return [{'rank': rank, 'training_fitness': entry['fitness'],
              'validation_fitness': entry.get('validation'),
-             'test_episodes': episodes_count, **score_dict(score)}
+             'test_episodes': settings.test.episodes, **score_dict(score)}
             for (rank, entry), score in zip(tested, scores)]

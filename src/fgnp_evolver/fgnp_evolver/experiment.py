@@ -27,7 +27,7 @@ from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atom
 
 from . import baselines
 from .config import (ConfigError, default_config_path, load_config, merge, overlay, path_text,
-                     read_yaml_mapping, shipped_config_path, validate)
+                     read_yaml_mapping, shipped_config_path)
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
 from .evolution import chosen, evolve, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
@@ -35,6 +35,7 @@ from .experiment_summary import (aggregate, convergence_generation, mean_generat
 from .fitness import FitnessConfig, mean_score
 from .run_directory import (history_without_time, load_checkpoint, prepare,
                             RunDirectoryReporter)
+from .settings import RunSettings, TestMode
 
 KINDS = ('evolve', 'fuzzy_rl_only', 'rules')
 
@@ -130,7 +131,7 @@ def _genome_config(name):
 
 
 def run_config(experiment, arm, seed):
-    """Return the evolve config of one run of an evolving arm."""
+    """Return the RunSettings of one run of an evolving arm."""
     config = load_config()
     if 'genome' in arm:
         genome = _genome_config(arm['genome'])
@@ -144,16 +145,17 @@ def run_config(experiment, arm, seed):
         config = overlay(config, read_yaml_mapping(shipped_config_path(arm['config'])))
     # The experiment's overrides last: they hold for every arm (a tiny experiment's sizes).
     config = merge(merge(config, experiment.get('evolve', {})), {'seed': seed})
-    return validate(config, f"arm {arm.get('genome', arm.get('config'))}, seed {seed}")
+    return RunSettings.from_config(
+        config, f"arm {arm.get('genome', arm.get('config'))}, seed {seed}")
 
 
 def held_out_settings(experiment, fitness=None):
     """Return (episodes, settings) of the experiment's held-out test."""
     held = experiment['held_out']
     episodes = episodes_for(held['seed'], TEST_STREAM, 0, held['episodes'], held['steps'])
-    settings = EvaluationSettings(fitness=fitness or FitnessConfig(),
-                                  learn=held.get('learn', True),
-                                  epsilon=held.get('epsilon', 0.05))
+    mode = TestMode.from_mapping(held)
+    settings = EvaluationSettings(fitness=fitness or FitnessConfig(), learn=mode.learn,
+                                  epsilon=mode.epsilon)
     return episodes, settings
 
 
@@ -167,9 +169,9 @@ class RunProgress(Reporter):
         self.done_runs = index - 1
         self.total = total
 
-    def generation(self, config, state, row):
+    def generation(self, settings, state, row):
         """Say the generation, its best, and how much of the experiment is done."""
-        generations = config['generations']
+        generations = settings.generations
         share = (self.done_runs + (row['generation'] + 1) / generations) / self.total
         self.progress(f"{self.prefix} generation {row['generation'] + 1}/{generations}: best "
                       f"{row['best_fitness']:.1f}, mean {row['mean_fitness']:.1f}; experiment "
@@ -199,24 +201,24 @@ class Experiment:
             # Finished before best.json was picked on its own episodes: run it again.
             self.progress(f'[{index}/{total}] {name} seed {seed}: done under an older '
                           'protocol (no pick), running it again')
-        config = run_config(self.config, arm, seed)
+        settings = run_config(self.config, arm, seed)
         work = os.path.join(self.work, name, f'seed_{seed}')
         state = None
         if os.path.isfile(os.path.join(work, 'checkpoint.json')):
             saved, state = load_checkpoint(work)
-            if saved != config:
+            if saved.config != settings.config:
                 raise ConfigError(f'{work} was started with another config; remove it')
         else:
             prepare(work, force=True)
         self.progress(f'[{index}/{total}] {name} seed {seed}: evolving '
-                      f"{config['generations'] - (state.generation if state else 0)} "
+                      f'{settings.generations - (state.generation if state else 0)} '
                       'generations')
-        state = evolve(config, self.evaluator, state,
+        state = evolve(settings, self.evaluator, state,
                        [RunDirectoryReporter(work), RunProgress(self.progress, index, total)])
         best = read_json(os.path.join(work, 'best.json'))
         genome = genomes.without_provenance(best)
-        episodes, settings = held_out_settings(self.config, FitnessConfig(**config['fitness']))
-        score = self.evaluator.evaluate([genome], episodes, settings)[0]
+        episodes, held_out = held_out_settings(self.config, settings.fitness)
+        score = self.evaluator.evaluate([genome], episodes, held_out)[0]
         history = [row['best_ever_fitness'] for row in state.history]
         picked = chosen(state)
         summary = {'arm': name, 'seed': seed, 'training_best_fitness': picked['fitness'],

@@ -9,8 +9,8 @@ import csv
 
 import numpy as np
 
-from .config import load_config
 from .fitness import BEHAVIOUR_FIGURES
+from .settings import shared_settings
 
 
 def mean_generation_best(path):
@@ -119,7 +119,7 @@ def aggregate(config, runs, fixed):
             mean_b = arms[names[1]]['held_out_fitness']['mean']
             claims['claim_3_p_value'] = test['p_value']
             claims['claim_3_a_beats_b'] = bool(mean_a > mean_b and test['p_value'] < 0.05)
-        generations = config.get('evolve', {}).get('generations', load_config()['generations'])
+        generations = shared_settings(config).generations
         claims['claim_4_converges_within_50'] = all(
             g < 50 for g in claims['convergence_generations']) and generations >= 1
     return {'name': config['name'], 'seeds': config['seeds'],

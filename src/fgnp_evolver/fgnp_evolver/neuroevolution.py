@@ -23,23 +23,22 @@ import numpy as np
 from .evaluation import GA_STREAM
 from .optimizer import Optimizer
 
-DEFAULT_SIGMA = 0.5  # initial step size of the weights; they start at 0
-
 
 class ReplayError(ValueError):
     """A checkpoint whose fitness lists do not lead to its population."""
 
 
-def network_genome(weights, config):
-    """Return the genome `start -> network -> network` holding `weights` (101 numbers)."""
-    genome_config = config.get('genome', {})
-    fitness = config.get('fitness', {})
-    settings = {'model': genome_config.get('fuzzy_rl_model', genomes.DEFAULT_MODEL),
-                'steering_gain': genome_config.get('steering_gain',
-                                                   genomes.DEFAULT_STEERING_GAIN)}
-    if 'speed_levels' in fitness:
-        settings['speed_levels'] = fitness['speed_levels']
-    document = genomes.empty_genome(**settings)
+def network_genome(weights, settings=None):
+    """
+    Return the genome `start -> network -> network` holding `weights` (101 numbers).
+
+    It carries the model, steering gain and speed levels of RunSettings `settings`
+    (None: the genome format's defaults).
+    """
+    carried = {} if settings is None else {
+        'model': settings.genome.fuzzy_rl_model, 'steering_gain': settings.genome.steering_gain,
+        'speed_levels': settings.fitness.speed_levels}
+    document = genomes.empty_genome(**carried)
     document['nodes'] = [
         {'id': 0, 'type': 'start', 'next': 1},
         {'id': 1, 'type': 'network', 'time': 1, 'next': 1,
@@ -50,16 +49,15 @@ def network_genome(weights, config):
 class NetworkStrategy:
     """The CMA-ES of one run: asks for genomes, is told their training fitness."""
 
-    def __init__(self, config, tells=()):
+    def __init__(self, settings, tells=()):
         """Start from the run seed and replay the fitness lists of earlier generations."""
         import cma
-        self.config = config
-        self.rng = np.random.default_rng(np.random.SeedSequence(config['seed'],
+        self.settings = settings
+        self.rng = np.random.default_rng(np.random.SeedSequence(settings.seed,
                                                                 spawn_key=(GA_STREAM,)))
-        sigma = config.get('cmaes', {}).get('sigma', DEFAULT_SIGMA)
         rng = self.rng
         options = {
-            'popsize': config['population'], 'seed': math.nan,
+            'popsize': settings.population, 'seed': math.nan,
             'randn': lambda count, size: rng.standard_normal((count, size)),
             'bounds': [-WEIGHT_LIMIT, WEIGHT_LIMIT],
             'verbose': -9, 'verb_log': 0, 'verb_disp': 0,
@@ -67,7 +65,8 @@ class NetworkStrategy:
             'tolfun': 0, 'tolfunhist': 0, 'tolx': 0, 'tolstagnation': 10 ** 9,
             'tolflatfitness': 10 ** 9, 'tolconditioncov': math.inf, 'maxiter': math.inf,
             'tolfunrel': 0}
-        self.strategy = cma.CMAEvolutionStrategy(np.zeros(WEIGHT_COUNT), sigma, options)
+        self.strategy = cma.CMAEvolutionStrategy(np.zeros(WEIGHT_COUNT), settings.cmaes.sigma,
+                                                 options)
         self.asked = None
         for fitnesses in tells:
             self.ask()
@@ -76,7 +75,7 @@ class NetworkStrategy:
     def ask(self):
         """Return the next generation as genomes."""
         self.asked = self.strategy.ask()
-        return [network_genome(x, self.config) for x in self.asked]
+        return [network_genome(x, self.settings) for x in self.asked]
 
     def tell(self, fitnesses):
         """Tell the last generation's training fitness (Algorithm 1, larger is better)."""
@@ -87,9 +86,9 @@ class NetworkStrategy:
         self.asked = None
 
 
-def resumed_strategy(config, state):
+def resumed_strategy(settings, state):
     """Return the strategy of a checkpoint: replayed, its next ask equal to the population."""
-    strategy = NetworkStrategy(config, state.tells)
+    strategy = NetworkStrategy(settings, state.tells)
     population = strategy.ask()
     if population != state.population or strategy.rng.bit_generator.state != state.rng_state:
         raise ReplayError("the checkpoint's fitness lists do not lead to its population: "
@@ -100,15 +99,15 @@ def resumed_strategy(config, state):
 class CmaesOptimizer(Optimizer):
     """Arm (e) behind the loop's interface: CMA-ES asks and is told; no hill climbing."""
 
-    def __init__(self, config, state):
+    def __init__(self, settings, state):
         """Rebuild the strategy by replaying the state's fitness lists (never a pickle)."""
-        super().__init__(config, state)
-        self.strategy = resumed_strategy(config, state)
+        super().__init__(settings, state)
+        self.strategy = resumed_strategy(settings, state)
 
     @classmethod
-    def initial_population(cls, config):
+    def initial_population(cls, settings):
         """Return CMA-ES's first networks as genomes, and its generator's state."""
-        strategy = NetworkStrategy(config)
+        strategy = NetworkStrategy(settings)
         return strategy.ask(), strategy.rng.bit_generator.state
 
     def tell(self, population, fitnesses, state):

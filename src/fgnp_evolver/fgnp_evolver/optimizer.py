@@ -8,13 +8,13 @@ population it proposed, answering with the next one (`tell`). The loop of
 `fgnp_evolver.evolution` evaluates, validates, records and checkpoints without knowing which
 optimizer runs. An optimizer keeps what a checkpoint needs in the run's `EvolutionState`
 (`rng_state`, and `tells` for one that is rebuilt by replay), so a resumed run ends as an
-uninterrupted one. `config['optimizer']` names one of OPTIMIZERS; a third optimizer is a new
-module and a line there.
+uninterrupted one. The run's `optimizer` setting names one of OPTIMIZERS; a third optimizer
+is a new module and a line there.
 """
 
 import importlib
 
-# config['optimizer'] -> (module, class)
+# RunSettings.optimizer -> (module, class)
 OPTIMIZERS = {
     'gnp': ('fgnp_evolver.gnp_optimizer', 'GnpOptimizer'),  # Algorithm 2, the paper's GA
     'cmaes': ('fgnp_evolver.neuroevolution', 'CmaesOptimizer'),  # arm (e)
@@ -22,14 +22,14 @@ OPTIMIZERS = {
 
 
 class Optimizer:
-    """The interface; `__init__(config, state)` takes up a run at `state` (fresh or resumed)."""
+    """The interface; `__init__(settings, state)` takes up a run at `state` (fresh or resumed)."""
 
-    def __init__(self, config, state):
-        """Take up the run at `state`: its generator, and whatever it replays."""
-        self.config = config
+    def __init__(self, settings, state):
+        """Take up the run of RunSettings `settings` at `state`: its generator, its replay."""
+        self.settings = settings
 
     @classmethod
-    def initial_population(cls, config):
+    def initial_population(cls, settings):
         """Return (the first population of genomes, the generator state after drawing it)."""
         raise NotImplementedError
 
@@ -47,7 +47,7 @@ class Optimizer:
         raise NotImplementedError
 
 
-def optimizer_class(config):
-    """Return the Optimizer class that `config['optimizer']` names (default gnp)."""
-    module, name = OPTIMIZERS[config.get('optimizer', 'gnp')]
+def optimizer_class(settings):
+    """Return the Optimizer class that the run's `optimizer` setting names."""
+    module, name = OPTIMIZERS[settings.optimizer]
     return getattr(importlib.import_module(module), name)

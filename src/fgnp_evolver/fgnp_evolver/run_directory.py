@@ -33,9 +33,10 @@ from fgnp_controller.jsonio import (JsonError, read_json, schema_message, write_
                                     write_text_atomic)
 import yaml
 
-from .config import config_hash, ConfigError, read_yaml_mapping, validate
+from .config import ConfigError, read_yaml_mapping
 from .evolution import (best_validation, chosen, EvolutionState, pick_episodes, Reporter,
                         validation_episodes)
+from .settings import RunSettings
 
 CHECKPOINT_FORMAT = 'fgnp-checkpoint'
 CHECKPOINT_VERSION = 1
@@ -78,11 +79,12 @@ def prepare(directory, force=False):
                                 f'{error.strerror or error}') from None
 
 
-def save_checkpoint(directory, config, state):
+def save_checkpoint(directory, settings, state):
     """Write checkpoint.json atomically."""
     write_json_atomic(os.path.join(directory, 'checkpoint.json'), {
-        'format': CHECKPOINT_FORMAT, 'version': CHECKPOINT_VERSION, 'config': config,
-        'config_hash': config_hash(config), 'state': state.to_dict()})
+        'format': CHECKPOINT_FORMAT, 'version': CHECKPOINT_VERSION,
+        'config': settings.config, 'config_hash': settings.config_hash,
+        'state': state.to_dict()})
 
 
 _INT = {'type': 'integer', 'minimum': 0}
@@ -119,7 +121,7 @@ STATE_SCHEMA = {
 }
 
 
-def _state_problem(fields, config):
+def _state_problem(fields, settings):
     """Say where and why a checkpoint's state cannot be resumed, or None."""
     import jsonschema
     error = jsonschema.exceptions.best_match(
@@ -131,9 +133,9 @@ def _state_problem(fields, config):
     if len(fields['history']) != fields['generation']:
         return (f"$.state.history: {len(fields['history'])} rows for generation "
                 f"{fields['generation']}")
-    if len(fields['population']) != config['population']:
+    if len(fields['population']) != settings.population:
         return (f"$.state.population: {len(fields['population'])} individuals, the config "
-                f"has {config['population']}")
+                f'has {settings.population}')
     if fields['generation'] > 0 and fields.get('best') is None:
         return '$.state.best: missing after the first generation'
     try:
@@ -154,16 +156,16 @@ def _state_problem(fields, config):
             genomes.validate(genome)
         except genomes.GenomeError as error:
             return f'{where}: {error}'
-    problem = _layout_problem(fields, config)
+    problem = _layout_problem(fields, settings)
     if problem:
         return problem
-    if config.get('optimizer', 'gnp') == 'cmaes':
+    if settings.optimizer == 'cmaes':
         if len(fields.get('tells', [])) != fields['generation']:
             return (f"$.state.tells: {len(fields.get('tells', []))} fitness lists for "
                     f"generation {fields['generation']}")
         from .neuroevolution import ReplayError, resumed_strategy
         try:
-            resumed_strategy(config, EvolutionState(**fields))
+            resumed_strategy(settings, EvolutionState(**fields))
         except ReplayError as error:
             return f'$.state.tells: {error}'
     return None
@@ -181,10 +183,10 @@ def _layout(genome):
     return [(node['id'], node['type']) for node in genome['nodes']]
 
 
-def _layout_problem(fields, config):
+def _layout_problem(fields, settings):
     # Algorithm 2 breeds node by node: every individual has the config's node set, in one
     # layout. Tells belong to CMA-ES alone.
-    if config.get('optimizer', 'gnp') == 'cmaes':
+    if settings.optimizer == 'cmaes':
         return None
     if fields.get('tells'):
         return ("$.state.tells: a CMA-ES run's fitness lists, but the config's optimizer is "
@@ -199,7 +201,7 @@ def _layout_problem(fields, config):
     for _, kind in first:
         if kind != 'start':
             counts[kind] = counts.get(kind, 0) + 1
-    wanted = {kind: n for kind, n in config['genome']['instances'].items() if n}
+    wanted = {kind: n for kind, n in settings.genome.instances.items() if n}
     if counts != wanted:
         return (f'$.state.population[0]: its node set {dict(sorted(counts.items()))} is not '
                 f"the config's genome.instances {dict(sorted(wanted.items()))}")
@@ -207,7 +209,7 @@ def _layout_problem(fields, config):
 
 
 def load_checkpoint(directory):
-    """Read and check a run's checkpoint; return (config, EvolutionState)."""
+    """Read and check a run's checkpoint; return (RunSettings, EvolutionState)."""
     path = os.path.join(directory, 'checkpoint.json')
     if not os.path.isfile(path):
         raise RunDirectoryError(f'{directory} has no checkpoint.json to resume from')
@@ -219,29 +221,29 @@ def load_checkpoint(directory):
             document.get('version') != CHECKPOINT_VERSION:
         raise RunDirectoryError(f'{path} is not an FGNP checkpoint (version 1)')
     try:
-        config = validate(document.get('config'), '$.config') \
+        settings = RunSettings.from_config(document.get('config'), '$.config') \
             if isinstance(document.get('config'), dict) else None
     except ConfigError as error:
         raise RunDirectoryError(f'{path} is damaged: {error}') from None
-    if config is None:
+    if settings is None:
         raise RunDirectoryError(f'{path} is damaged: $.config: not a mapping')
     fields = document.get('state')
-    problem = _state_problem(fields, config) if isinstance(fields, dict) else \
+    problem = _state_problem(fields, settings) if isinstance(fields, dict) else \
         '$.state: not an object'
     if problem:
         raise RunDirectoryError(f'{path} is damaged: {problem}')
     recorded = os.path.join(directory, 'config.yaml')
     if os.path.isfile(recorded):
         try:
-            if _settled(read_yaml_mapping(recorded)) != _settled(config):
+            if _settled(read_yaml_mapping(recorded)) != _settled(settings.config):
                 raise RunDirectoryError(f"{path}: its config is not the run's {recorded} (one "
                                         'of them was edited): resume refused')
         except ConfigError as error:
             raise RunDirectoryError(f'cannot resume: {error}') from None
-    return config, EvolutionState(**fields)
+    return settings, EvolutionState(**fields)
 
 
-def best_genome(config, state):
+def best_genome(settings, state):
     """Return best.json: the picked (else the best so far) genome with its provenance."""
     entry = chosen(state)
     best = dict(entry['genome'])
@@ -249,12 +251,12 @@ def best_genome(config, state):
         'fitness': entry['fitness'], 'breakdown': entry['breakdown'],
         'validation_fitness': best_validation(entry),
         'validation_wall_contacts': entry.get('validation_wall_contacts'),
-        'validation_episodes': len(validation_episodes(config)),
-        'pick': entry.get('pick'), 'pick_episodes': len(pick_episodes(config)) if
+        'validation_episodes': len(validation_episodes(settings)),
+        'pick': entry.get('pick'), 'pick_episodes': len(pick_episodes(settings)) if
         entry.get('pick') else 0,
-        'generation': entry['generation'], 'seed': config['seed'],
-        'config_hash': config_hash(config), 'wall_contacts': entry['wall_contacts'],
-        'episodes': config['episodes'], 'steps': config['steps'],
+        'generation': entry['generation'], 'seed': settings.seed,
+        'config_hash': settings.config_hash, 'wall_contacts': entry['wall_contacts'],
+        'episodes': settings.episodes, 'steps': settings.steps,
         'made_by': 'ros2 run fgnp_evolver evolve'}
     return best
 
@@ -276,15 +278,15 @@ class RunDirectoryReporter(Reporter):
         """Write into `directory` (prepared, or resumed)."""
         self.directory = directory
 
-    def start(self, config, state):
+    def start(self, settings, state):
         """Record the resolved config."""
         write_text_atomic(os.path.join(self.directory, 'config.yaml'),
-                          yaml.safe_dump(config, sort_keys=False))
+                          yaml.safe_dump(settings.config, sort_keys=False))
 
-    def generation(self, config, state, row):
+    def generation(self, settings, state, row):
         """Rewrite the generation's files, checkpoint last."""
         join = os.path.join
-        write_json_atomic(join(self.directory, 'best.json'), best_genome(config, state))
+        write_json_atomic(join(self.directory, 'best.json'), best_genome(settings, state))
         write_text_atomic(join(self.directory, 'history.csv'), history_csv(state.history))
         if state.pick:
             write_text_atomic(join(self.directory, 'pick.csv'),
@@ -295,10 +297,10 @@ class RunDirectoryReporter(Reporter):
             document['provenance'] = {'rank': rank, 'fitness': elite['fitness'],
                                       'breakdown': elite['breakdown'],
                                       'generation': elite['generation'],
-                                      'seed': config['seed'],
-                                      'config_hash': config_hash(config)}
+                                      'seed': settings.seed,
+                                      'config_hash': settings.config_hash}
             write_json_atomic(join(self.directory, 'elites', f'elite_{rank}.json'), document)
-        save_checkpoint(self.directory, config, state)
+        save_checkpoint(self.directory, settings, state)
 
 
 class ProgressReporter(Reporter):
@@ -309,28 +311,28 @@ class ProgressReporter(Reporter):
         self.stream = stream or sys.stderr
         self.bar = None
 
-    def start(self, config, state):
+    def start(self, settings, state):
         """Open the bar, or say where the run starts."""
         if self.stream.isatty():
             from tqdm import tqdm
-            self.bar = tqdm(total=config['generations'], initial=state.generation,
+            self.bar = tqdm(total=settings.generations, initial=state.generation,
                             desc='evolve', unit='gen', file=self.stream)
         elif state.generation:
             print(f'resuming at generation {state.generation}', file=self.stream)
 
-    def generation(self, config, state, row):
+    def generation(self, settings, state, row):
         """Advance the bar, or print one line."""
         if self.bar is not None:
             self.bar.set_postfix(best=f"{row['best_fitness']:.1f}",
                                  mean=f"{row['mean_fitness']:.1f}")
             self.bar.update(1)
         else:
-            print(f"generation {row['generation'] + 1}/{config['generations']}: best "
+            print(f"generation {row['generation'] + 1}/{settings.generations}: best "
                   f"{row['best_fitness']:.1f}, mean {row['mean_fitness']:.1f}, std "
                   f"{row['std_fitness']:.1f}, evaluations {row['evaluations']}, "
                   f"{row['elapsed_s']:.1f} s", file=self.stream, flush=True)
 
-    def finish(self, config, state):
+    def finish(self, settings, state):
         """Close the bar."""
         if self.bar is not None:
             self.bar.close()

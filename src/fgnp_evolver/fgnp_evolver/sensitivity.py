@@ -30,6 +30,7 @@ from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_
 from .evolution import score_dict
 from .experiment_summary import showcase_seed
 from .fitness import mean_score
+from .settings import TestMode
 
 KINDS = ('example', 'fuzzy_rl_only', 'rules', 'genome', 'arm')
 FIGURES = (('fitness', 'fitness', '{:.0f}'), ('wall_contacts', 'wall-contact steps', '{:.0f}'),
@@ -58,11 +59,11 @@ def load_sensitivity(path):
     for key, limit in (('count', MAX_EPISODES), ('steps', 100000)):
         if not _positive_int(episodes.get(key), limit):
             raise ConfigError(f'{path}: episodes.{key} must be an integer in [1, {limit}]')
-    epsilon = episodes.get('epsilon', 0.05)
+    epsilon = episodes.get('epsilon', TestMode.epsilon)
     if isinstance(epsilon, bool) or not isinstance(epsilon, (int, float)) or \
             not 0.0 <= epsilon <= 1.0:
         raise ConfigError(f'{path}: episodes.epsilon must be a number in [0, 1]')
-    if not isinstance(episodes.get('learn', True), bool):
+    if not isinstance(episodes.get('learn', TestMode.learn), bool):
         raise ConfigError(f'{path}: episodes.learn must be true or false')
     controllers = config['controllers']
     if not isinstance(controllers, dict) or not controllers:
@@ -142,9 +143,9 @@ def run(config, evaluator, results, base=None, progress=print):
     controllers = resolve_controllers(config, base)
     rows = []
     for index, (variant, world) in enumerate(config['variants'].items(), start=1):
-        settings = EvaluationSettings(world=dict(world),
-                                      learn=episodes_config.get('learn', True),
-                                      epsilon=float(episodes_config.get('epsilon', 0.05)))
+        mode = TestMode.from_mapping(episodes_config)
+        settings = EvaluationSettings(world=dict(world), learn=mode.learn,
+                                      epsilon=float(mode.epsilon))
         names = [name for name, (genome, _) in controllers.items() if genome is not None]
         scores = dict(zip(names, evaluator.evaluate([controllers[n][0] for n in names],
                                                     episodes, settings)))
@@ -177,12 +178,13 @@ def markdown(document):
     names = list(document['controllers'])
     cells = {(row['variant'], row['controller']): row for row in document['rows']}
     episodes = document['episodes']
+    mode = TestMode.from_mapping(episodes)
     lines = [f"# Sensitivity to the world: {document['name']}", '',
              f"{episodes['count']} episodes of {episodes['steps']} steps per cell (seed "
              f"{episodes['seed']}), the same in every variant; GNP controllers in test mode "
-             f"(learning online: {episodes.get('learn', True)}, epsilon "
-             f"{episodes.get('epsilon', 0.05)}). Wall-contact steps are summed over the "
-             'episodes, the other figures are means per episode.', '', '## Controllers', '']
+             f'(learning online: {mode.learn}, epsilon {mode.epsilon}). Wall-contact steps '
+             'are summed over the episodes, the other figures are means per episode.', '',
+             '## Controllers', '']
     lines += [f'- `{name}`: {description}' for name, description in
               document['controllers'].items()]
     for key, title, fmt in FIGURES:

@@ -13,6 +13,7 @@ from fgnp_evolver.evaluation.local import LocalEvaluator
 from fgnp_evolver.evolution import chosen, evolve, final_pick, held_out_test, pick_key
 from fgnp_evolver.run_directory import (load_checkpoint, prepare, RunDirectoryError,
                                         RunDirectoryReporter)
+from fgnp_evolver.settings import RunSettings
 import pytest
 import yaml
 
@@ -23,7 +24,7 @@ SMALL = {'generations': 4, 'population': 10, 'episodes': 2, 'steps': 60, 'seed':
 
 
 def small_config(**changes):
-    return validate(merge(merge(load_config(), SMALL), changes))
+    return RunSettings.from_config(merge(merge(load_config(), SMALL), changes))
 
 
 def ticking_clock():
@@ -34,7 +35,7 @@ def ticking_clock():
 def run(directory, config, generations=None):
     prepare(directory, force=True)
     if generations is not None:
-        config = dict(config, generations=generations)
+        config = config.changed({'generations': generations})
     with LocalEvaluator(1) as evaluator:
         return evolve(config, evaluator, reporters=[RunDirectoryReporter(directory)],
                       clock=ticking_clock())
@@ -60,7 +61,7 @@ def test_a_resumed_run_ends_with_the_same_best(tmp_path):
     saved_config, state = load_checkpoint(tmp_path / 'part')
     assert state.generation == 2  # the resume starts with generation 2 (0-based)
     with LocalEvaluator(1) as evaluator:
-        resumed = evolve(dict(saved_config, generations=4), evaluator, state,
+        resumed = evolve(saved_config.changed({'generations': 4}), evaluator, state,
                          [RunDirectoryReporter(tmp_path / 'part')], clock=ticking_clock())
     assert resumed.best == whole.best
     strip = [{k: v for k, v in row.items() if k != 'elapsed_s'} for row in whole.history]
@@ -98,7 +99,7 @@ def test_the_run_directory_holds_every_file(tmp_path):
     fitnesses = [genomes.load(tmp_path / 'elites' / name)['provenance']['fitness']
                  for name in elites]
     assert fitnesses == sorted(fitnesses, reverse=True)
-    assert yaml.safe_load((tmp_path / 'config.yaml').read_text()) == config
+    assert yaml.safe_load((tmp_path / 'config.yaml').read_text()) == config.config
 
 
 def test_held_out_elites_are_tested_on_seeds_never_used_in_training(tmp_path):
@@ -127,12 +128,12 @@ def test_held_out_elites_are_tested_on_seeds_never_used_in_training(tmp_path):
 
 def test_best_json_is_the_best_validation_mean(tmp_path):
     from fgnp_evolver.evaluation import evaluate_genome
-    from fgnp_evolver.evolution import settings_from_config, validation_episodes
+    from fgnp_evolver.evolution import validation_episodes
     config = small_config(validation={'top': 3, 'episodes': 3})
     state = run(tmp_path, config)
     episodes = validation_episodes(config)
     assert len(episodes) == 3
-    settings = settings_from_config(config)
+    settings = config.evaluation()
     # The recorded validation score is the genome's mean on the validation episodes.
     assert evaluate_genome(state.best['genome'], episodes, settings).fitness == \
         pytest.approx(state.best['validation'])
@@ -382,13 +383,12 @@ def test_a_bad_world_in_the_config_is_one_clear_error(world, message):
 
 
 def test_the_configs_world_is_what_every_episode_is_played_and_scored_in(tmp_path):
-    from fgnp_evolver.evolution import settings_from_config
     config = small_config(world={'field_length': 2.2, 'corner_triangles': True})
     for test in (False, True):
-        assert settings_from_config(config, test).world == \
+        assert config.evaluation(test).world == \
             {'field_length': 2.2, 'corner_triangles': True}
-    assert settings_from_config(small_config()).world == {}
-    long_field = run(tmp_path / 'long', dict(config, generations=1))
+    assert small_config().evaluation().world == {}
+    long_field = run(tmp_path / 'long', config.changed({'generations': 1}))
     default = run(tmp_path / 'default', small_config(generations=1))
     assert long_field.history[0]['best_fitness'] != default.history[0]['best_fitness']
 

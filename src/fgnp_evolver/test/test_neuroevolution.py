@@ -9,6 +9,7 @@ from fgnp_evolver.evolution import evolve, held_out_test
 from fgnp_evolver.neuroevolution import NetworkStrategy
 from fgnp_evolver.run_directory import (load_checkpoint, prepare, RunDirectoryError,
                                         RunDirectoryReporter)
+from fgnp_evolver.settings import RunSettings
 import numpy as np
 import pytest
 import yaml
@@ -21,7 +22,7 @@ SMALL = {'generations': 4, 'population': 6, 'episodes': 1, 'steps': 60,
 def cmaes_config(**changes):
     with open(shipped_config_path('evolve_cmaes.yaml')) as stream:
         arm = yaml.safe_load(stream)
-    return validate(merge(merge(merge(load_config(), arm), SMALL), changes))
+    return RunSettings.from_config(merge(merge(merge(load_config(), arm), SMALL), changes))
 
 
 def run(directory, config):
@@ -54,7 +55,7 @@ def test_the_strategy_draws_only_from_the_run_seed():
 def test_every_individual_is_a_valid_network_genome_of_the_population_size():
     config = cmaes_config()
     population = NetworkStrategy(config).ask()
-    assert len(population) == config['population']
+    assert len(population) == config.population
     for document in population:
         genomes.validate(document)
         assert [n['type'] for n in document['nodes']] == ['start', 'network']
@@ -64,10 +65,10 @@ def test_the_arm_evolves_in_the_same_loop_and_a_resumed_run_ends_alike(tmp_path)
     config = cmaes_config()
     whole = run(tmp_path / 'whole', config)
     assert len(whole.tells) == 4 and whole.evaluations == 4 * (6 * 1 + 2 * 1)
-    run(tmp_path / 'part', dict(config, generations=2))
+    run(tmp_path / 'part', config.changed({'generations': 2}))
     saved, state = load_checkpoint(tmp_path / 'part')
     with LocalEvaluator(1) as evaluator:
-        resumed = evolve(dict(saved, generations=4), evaluator, state)
+        resumed = evolve(saved.changed({'generations': 4}), evaluator, state)
         rows = held_out_test(config, resumed, evaluator)
     assert resumed.best == whole.best and resumed.population == whole.population
     assert resumed.tells == whole.tells
@@ -75,7 +76,7 @@ def test_the_arm_evolves_in_the_same_loop_and_a_resumed_run_ends_alike(tmp_path)
 
 
 def test_a_checkpoint_whose_fitness_lists_were_changed_is_refused(tmp_path):
-    run(tmp_path / 'run', dict(cmaes_config(), generations=2))
+    run(tmp_path / 'run', cmaes_config(generations=2))
     path = tmp_path / 'run' / 'checkpoint.json'
     document = json.loads(path.read_text())
     # CMA-ES uses the ranking only: reversed, the replay asks for other networks.

@@ -27,15 +27,16 @@ import numpy as np
 
 from ..config import load_config
 from ..evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
+from ..settings import RunSettings
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 
 def sample_genomes(count, seed=0, instances=None):
     """Return `count` random genomes of the paper config's size (24 nodes by default)."""
-    config = load_config()['genome']
+    genome = RunSettings.from_config(load_config()).genome
     rng = np.random.default_rng(seed)
-    return [genomes.random_genome(instances or config['instances'], rng,
-                                  tuple(config['time_range'])) for _ in range(count)]
+    return [genomes.random_genome(instances or genome.instances, rng, genome.time_range)
+            for _ in range(count)]
 
 
 def engine_limit(steps):
@@ -195,7 +196,7 @@ def scaling(population_sizes, step_counts, genome_factors, workers):
     One generation (evaluation and breeding) on `workers` processes, varying one size at a
     time around population 100, 500 steps and the paper genome (25 nodes).
     """
-    base = load_config()['genome']['instances']
+    base = RunSettings.from_config(load_config()).genome.instances
     rows = []
 
     def generation(population, steps, instances):

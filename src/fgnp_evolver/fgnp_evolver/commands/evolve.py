@@ -14,12 +14,13 @@ import sys
 
 from fgnp_controller.genome import GenomeError, without_provenance
 
-from ..config import ConfigError, load_config, merge, validate
+from ..config import ConfigError, load_config, merge
 from ..evaluation import BackendError
 from ..evolution import evolve, held_out_test
 from ..run_directory import (best_genome, load_checkpoint, prepare, ProgressReporter,
                              RESUME_MAY_CHANGE, RunDirectoryError, RunDirectoryReporter,
                              write_failure, write_test_report)
+from ..settings import RunSettings
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 OVERRIDES = ('generations', 'population', 'episodes', 'steps', 'seed', 'backend', 'workers')
@@ -51,7 +52,7 @@ def parser():
 
 
 def resolve(args):
-    """Return (config, state or None, run directory) from the arguments."""
+    """Return (RunSettings, state or None, run directory) from the arguments."""
     overrides = {k: getattr(args, k) for k in OVERRIDES if getattr(args, k) is not None}
     if args.spawn_workers is not None:
         overrides['backend'] = overrides.get('backend', 'ros')
@@ -59,46 +60,43 @@ def resolve(args):
     if args.cluster_address is not None:
         overrides['cluster'] = {'address': args.cluster_address}
     if args.resume:
-        config, state = load_checkpoint(args.resume)
+        settings, state = load_checkpoint(args.resume)
         # A resumed run keeps its config; it may only run longer, or elsewhere.
         allowed = {k: v for k, v in overrides.items() if k in RESUME_MAY_CHANGE}
-        return validate(merge(config, allowed), 'the resumed config'), state, args.resume
-    config = validate(merge(load_config(args.config), overrides), 'the config')
+        return settings.changed(allowed, 'the resumed config'), state, args.resume
+    settings = RunSettings.from_config(merge(load_config(args.config), overrides), 'the config')
     out = args.out or os.path.join(
         'runs', datetime.datetime.now().strftime('%Y%m%d-%H%M%S'))
     prepare(out, args.force)
-    return config, None, out
+    return settings, None, out
 
 
-def make_evaluator(config, args, node):
-    """Return the evaluator of the config's backend."""
-    backend = config.get('backend', 'local')
-    if backend == 'local':
+def make_evaluator(settings, args, node):
+    """Return the evaluator of the run's backend."""
+    if settings.backend == 'local':
         from ..evaluation.local import LocalEvaluator
-        return LocalEvaluator(config.get('workers', 0))
-    if backend == 'cluster':
+        return LocalEvaluator(settings.workers)
+    if settings.backend == 'cluster':
         from ..evaluation.cluster import ClusterEvaluator
-        cluster = config.get('cluster', {})
-        return ClusterEvaluator(cluster.get('address', ''), cluster.get('workers', 2))
+        return ClusterEvaluator(settings.cluster.address, settings.cluster.workers)
     if node is None:
         raise ConfigError('the ros backend needs ROS: drop --no-ros')
-    from ..evaluation.ros import RosEvaluator, STALL_TIMEOUT
-    ros = config.get('ros', {})
-    return RosEvaluator(node, ros.get('workers', 2), spawn=args.spawn_workers is not None,
-                        episode_timeout=ros.get('episode_timeout', 60.0),
-                        stall_timeout=ros.get('stall_timeout', STALL_TIMEOUT),
-                        max_reruns=ros.get('max_reruns', 5), world=config.get('world', {}))
+    from ..evaluation.ros import RosEvaluator
+    ros = settings.ros
+    return RosEvaluator(node, ros.workers, spawn=args.spawn_workers is not None,
+                        episode_timeout=ros.episode_timeout, stall_timeout=ros.stall_timeout,
+                        max_reruns=ros.max_reruns, world=dict(settings.world))
 
 
-def record_best(config, best, directory):
+def record_best(settings, best, directory):
     """Replay the best genome's held-out test episodes in process and write them as a bag."""
     from ..evaluation import episodes_for, TEST_STREAM
-    from ..evolution import settings_from_config
     from ..recording import record_episodes
-    count = config.get('test', {}).get('episodes', 10) or 1
-    episodes = episodes_for(config['seed'], TEST_STREAM, 0, count, config['steps'])
+    # A run without a held-out test still records one episode of that stream.
+    episodes = episodes_for(settings.seed, TEST_STREAM, 0, settings.test.episodes or 1,
+                            settings.steps)
     played = record_episodes(directory, without_provenance(best), episodes,
-                             settings_from_config(config, test=True))
+                             settings.evaluation(test=True))
     print(f'recorded the best individual on {len(played)} held-out episodes: {directory}')
 
 
@@ -113,27 +111,27 @@ def main(argv=None):
     try:
         if args.record_best and os.path.exists(args.record_best):
             raise RunDirectoryError(f'{args.record_best} exists: a bag is never overwritten')
-        config, state, out = resolve(args)
+        settings, state, out = resolve(args)
         if not args.no_ros:
             import rclpy
             from ..evolver_node import EvolverNode, StatsReporter
             rclpy.init(args=argv)
             node = EvolverNode()
-        evaluator = make_evaluator(config, args, node)
+        evaluator = make_evaluator(settings, args, node)
         reporters = [RunDirectoryReporter(out), ProgressReporter()]
         if node is not None:
             reporters.append(StatsReporter(node))
-        state = evolve(config, evaluator, state, reporters)
-        rows = held_out_test(config, state, evaluator)
+        state = evolve(settings, evaluator, state, reporters)
+        rows = held_out_test(settings, state, evaluator)
         if rows:
             table = write_test_report(out, rows)
             episodes = rows[0]['test_episodes']
             print(f'\nHeld-out test of best.json and the top {len(rows) - 1} elites ({episodes} '
                   'episodes each):'
                   f'\n{table}')
-        best = best_genome(config, state)
+        best = best_genome(settings, state)
         if args.record_best:
-            record_best(config, best, args.record_best)
+            record_best(settings, best, args.record_best)
         path = os.path.join(out, 'best.json')
         print(f"\nbest.json: {path} (training fitness {best['provenance']['fitness']:.1f}, "
               f"validation {best['provenance']['validation_fitness']:.1f}, "

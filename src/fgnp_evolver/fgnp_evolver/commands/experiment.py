@@ -20,6 +20,7 @@ from ..evaluation.local import LocalEvaluator
 from ..experiment import __doc__ as EXPERIMENT_DOC, Experiment, load_experiment
 from ..experiment_summary import summary_markdown
 from ..run_directory import write_failure
+from ..settings import shared_settings
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
 
@@ -42,7 +43,7 @@ def main(argv=None):
         os.makedirs(results, exist_ok=True)
         write_text_atomic(os.path.join(results, 'experiment.yaml'),
                           yaml.safe_dump(copy.deepcopy(config), sort_keys=False))
-        workers = args.workers or config.get('evolve', {}).get('workers', 0)
+        workers = args.workers or shared_settings(config).workers
         with LocalEvaluator(workers) as evaluator:
             summary = Experiment(config, results, work, evaluator,
                                  progress=lambda line: print(line, flush=True)).run()

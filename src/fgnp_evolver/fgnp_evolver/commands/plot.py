@@ -21,8 +21,8 @@ from fgnp_sim.parameters import WorldConfig
 
 from ..config import load_config
 from ..evaluation import episodes_for, play_episodes, TEST_STREAM
-from ..evolution import settings_from_config
 from ..fitness import FitnessConfig, score_episode
+from ..settings import RunSettings
 
 
 def _episode(bag, episode):
@@ -97,9 +97,10 @@ def graph(args):
 def contact(args):
     """Replay the top 5 elites of a run on its first held-out episode and draw them."""
     from ..figures import contact_sheet
-    config = load_config(os.path.join(args.run, 'config.yaml'))
-    episode = episodes_for(config['seed'], TEST_STREAM, 0, 1, config['steps'])
-    settings = settings_from_config(config, test=True)
+    run = RunSettings.from_config(load_config(os.path.join(args.run, 'config.yaml')),
+                                  os.path.join(args.run, 'config.yaml'))
+    episode = episodes_for(run.seed, TEST_STREAM, 0, 1, run.steps)
+    settings = run.evaluation(test=True)
     world = WorldConfig.from_mapping(settings.world)
     panels = []
     for rank in range(1, 6):

@@ -10,12 +10,13 @@ address a local cluster of `workers` processes is started.
 """
 
 from . import BackendError, evaluate_genome, Evaluator
+from ..settings import ClusterSettings
 
 
 class ClusterEvaluator(Evaluator):
     """Evaluate genomes as Dask tasks, one task per genome."""
 
-    def __init__(self, address='', workers=2):
+    def __init__(self, address=ClusterSettings.address, workers=ClusterSettings.workers):
         """Connect to `address`, or start a local cluster of `workers` processes."""
         try:
             from dask.distributed import Client, LocalCluster

@@ -35,12 +35,12 @@ from rclpy.parameter import parameter_value_to_python
 
 from . import BackendError, Evaluator
 from ..fitness import mean_score, score_episode
+from ..settings import RosSettings
 from ..signals import check_interrupt, deferred
 
 WORKER_PREFIX = 'fgnp_w'
 START_TIMEOUT = 10.0  # s from the reset's reply to the step-0 state before a re-run
 START_ATTEMPTS = 3  # starts of a spawned pair before the run gives up on it
-STALL_TIMEOUT = 5.0  # s without a step in the middle of an episode: the pair has stalled
 _EPISODE_LIMIT = 2 ** 32
 
 
@@ -171,9 +171,11 @@ class _Job:
 class RosEvaluator(Evaluator):
     """Episodes over services on worker pairs; fitness from the world_state stream."""
 
-    def __init__(self, node, workers=2, spawn=False, episode_timeout=60.0, max_reruns=5,
-                 prefix=WORKER_PREFIX, discovery_timeout=60.0, logger=None, world=None,
-                 stall_timeout=STALL_TIMEOUT):
+    def __init__(self, node, workers=RosSettings.workers, spawn=False,
+                 episode_timeout=RosSettings.episode_timeout,
+                 max_reruns=RosSettings.max_reruns, prefix=WORKER_PREFIX,
+                 discovery_timeout=60.0, logger=None, world=None,
+                 stall_timeout=RosSettings.stall_timeout):
         """
         Spawn `workers` pairs (spawn=True), or find the running `/<prefix>K` pairs.
 
