@@ -147,11 +147,25 @@ def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):
     document = json.loads(old.read_text())
     del document['pick']
     old.write_text(json.dumps(document))
+    # Seed 0 as a run picked before the pick had a mode (in training mode) left it.
+    greedy = out / 'gnp_orbit' / 'seed_0' / 'held_out.json'
+    document = json.loads(greedy.read_text())
+    del document['pick_mode']
+    greedy.write_text(json.dumps(document))
+    checkpoint = work / 'gnp_orbit' / 'seed_0' / 'checkpoint.json'
+    document = json.loads(checkpoint.read_text())
+    del document['state']['pick_mode']
+    checkpoint.write_text(json.dumps(document))
+    history = (out / 'gnp_orbit' / 'seed_0' / 'history.csv').read_text()
     before = digests(out / 'gnp_fuzzy_rl')
     result = experiment(out, work, tmp_path)
     assert result.returncode == 0, result.stderr
-    assert 'gnp_orbit seed 1: done under an older protocol' in result.stdout
+    assert 'gnp_orbit seed 1: done under an older protocol (no pick)' in result.stdout
     assert 'pick' in json.loads(old.read_text())
+    assert 'gnp_orbit seed 0: done under an older protocol (picked in training mode)' in \
+        result.stdout
+    assert json.loads(greedy.read_text())['pick_mode'] == 'test'
+    assert (out / 'gnp_orbit' / 'seed_0' / 'history.csv').read_text() == history
     assert digests(out / 'gnp_fuzzy_rl') == before
 
 

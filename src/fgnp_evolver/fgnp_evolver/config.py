@@ -29,6 +29,8 @@ def _numbers(count, minimum=None):
     return {'type': 'array', 'items': item, 'minItems': count, 'maxItems': count}
 
 
+PICK_MODES = ('test', 'training')
+
 # The controller's test mode (held-out episodes): epsilon-greedy with online learning, as
 # the paper's; shared by the evolve config's `test`, an experiment's `held_out` and a
 # sensitivity run's `episodes`.
@@ -94,7 +96,10 @@ SCHEMA = {
             'top': dict(_INT, minimum=1, maximum=100000, default=10),
             'episodes': dict(_INT, minimum=1, maximum=100000, default=10),
             'finalists': dict(_INT, minimum=1, maximum=1000, default=5),
-            'pick_episodes': dict(_INT, minimum=0, maximum=100000, default=0)}},
+            'pick_episodes': dict(_INT, minimum=0, maximum=100000, default=0),
+            # The mode the finalists play the pick episodes in: test, as held-out episodes
+            # are played (the controller's test mode), or training (greedy, not learning).
+            'pick_mode': {'enum': list(PICK_MODES), 'default': 'test'}}},
         'test': {'type': 'object', 'additionalProperties': False, 'properties': {
             'elites': dict(_INT, minimum=0, maximum=1000, default=5),
             'episodes': dict(_INT, minimum=0, maximum=100000, default=10),

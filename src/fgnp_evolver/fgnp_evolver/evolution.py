@@ -51,6 +51,7 @@ class EvolutionState:
     finalists: list = field(default_factory=list)  # the run's best candidates by pick_key
     pick: list = field(default_factory=list)  # the finalists on the pick episodes, in order
     picked: dict = None  # the final pick (best.json), after the last generation
+    pick_mode: str = None  # the mode the pick was played in (None: none, or training)
 
     def to_dict(self):
         """Return the state as plain JSON data."""
@@ -129,16 +130,20 @@ def final_pick(settings, state, evaluator):
     """
     Play the finalists on the pick episodes; make the first by pick_key `state.picked`.
 
-    `state.pick` gets one row per finalist (its generation, validation figures and the
-    pick's), in the finalists' order. Without pick episodes nothing is picked (best.json is
-    the best so far). The pick's episodes are not counted in `state.evaluations`, which a
-    longer run resumed from here goes on counting as an uninterrupted one.
+    The finalists play in `validation.pick_mode`: by default the controller's test mode,
+    the mode its held-out episodes are played in (a contact that exploration causes shows
+    there, not in greedy play). `state.pick` gets one row per finalist (its generation,
+    validation figures and the pick's), in the finalists' order. Without pick episodes
+    nothing is picked (best.json is the best so far). The pick's episodes are not counted in
+    `state.evaluations`, which a longer run resumed from here goes on counting as an
+    uninterrupted one.
     """
     episodes = pick_episodes(settings)
     if not state.finalists or not episodes:
         return state
+    mode = settings.validation.pick_mode
     scores = evaluator.evaluate([f['genome'] for f in state.finalists], episodes,
-                                settings.evaluation())
+                                settings.evaluation(test=mode == 'test'))
     rows = [{'finalist': k + 1, 'generation': f['generation'],
              'validation_fitness': f['validation'],
              'validation_wall_contacts': f['validation_wall_contacts'],
@@ -151,7 +156,21 @@ def final_pick(settings, state, evaluator):
         row['picked'] = k == winner
     state.pick = rows
     state.picked = dict(state.finalists[winner], pick=rows[winner])
+    state.pick_mode = mode
     return state
+
+
+def expected_pick_mode(settings):
+    """Return the mode the run's final pick is played in (None: the run has no pick)."""
+    return settings.validation.pick_mode if pick_episodes(settings) else None
+
+
+def picked_in_another_mode(settings, state):
+    """Return whether a finished run was picked in another mode than its settings' own."""
+    # A checkpoint written before the pick had a mode was picked in training mode.
+    return bool(state.generation == settings.generations and state.finalists and
+                state.picked and expected_pick_mode(settings) not in
+                (None, state.pick_mode or 'training'))
 
 
 def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
@@ -167,9 +186,15 @@ def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
     started = clock()
     for reporter in reporters:
         reporter.start(settings, state)
+    if picked_in_another_mode(settings, state):
+        # A finished run of an earlier protocol (picked in training mode): only the pick is
+        # played again, and its files rewritten.
+        final_pick(settings, state, evaluator)
+        for reporter in reporters:
+            reporter.generation(settings, state, state.history[-1])
     while state.generation < settings.generations:
         g = state.generation
-        state.picked, state.pick = None, []  # a longer run picks again at its end
+        state.picked, state.pick, state.pick_mode = None, [], None  # picked again at its end
         episodes = episodes_for(settings.seed, TRAIN_STREAM, g, settings.episodes,
                                 settings.steps)
         population = state.population

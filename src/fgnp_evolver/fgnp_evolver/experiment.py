@@ -29,7 +29,7 @@ from . import baselines
 from .config import (ConfigError, default_config_path, load_config, merge, overlay, path_text,
                      read_yaml_mapping, shipped_config_path)
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
-from .evolution import chosen, evolve, Reporter, score_dict
+from .evolution import chosen, evolve, expected_pick_mode, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
                                  showcase_seed, summary_markdown)
 from .fitness import FitnessConfig, mean_score
@@ -193,15 +193,19 @@ class Experiment:
         """Evolve one run (or resume it, or skip it when done); return its summary."""
         out = os.path.join(self.results, name, f'seed_{seed}')
         summary_path = os.path.join(out, 'held_out.json')
+        settings = run_config(self.config, arm, seed)
         if os.path.isfile(summary_path):
             done = read_json(summary_path)
-            if 'pick' in done:
+            # A summary written before the pick had a mode was picked in training mode.
+            mode = done.get('pick_mode', 'training' if done.get('pick') else None)
+            if 'pick' in done and mode == expected_pick_mode(settings):
                 self.progress(f'[{index}/{total}] {name} seed {seed}: done before')
                 return done
-            # Finished before best.json was picked on its own episodes: run it again.
+            # Finished before best.json was picked on its own episodes, or in this mode:
+            # run it again (from a finished checkpoint, only the pick and the test).
             self.progress(f'[{index}/{total}] {name} seed {seed}: done under an older '
-                          'protocol (no pick), running it again')
-        settings = run_config(self.config, arm, seed)
+                          f"protocol ({'picked in training mode' if 'pick' in done else 'no pick'}"
+                          '), running it again')
         work = os.path.join(self.work, name, f'seed_{seed}')
         state = None
         if os.path.isfile(os.path.join(work, 'checkpoint.json')):
@@ -225,7 +229,7 @@ class Experiment:
                    'training_best_generation': picked['generation'],
                    'validation_fitness': picked.get('validation'),
                    'validation_wall_contacts': picked.get('validation_wall_contacts'),
-                   'pick': picked.get('pick'),
+                   'pick': picked.get('pick'), 'pick_mode': state.pick_mode,
                    'convergence_generation': convergence_generation(history),
                    'held_out': score_dict(score), 'held_out_episodes': len(episodes),
                    'evaluations': state.evaluations}

@@ -117,6 +117,7 @@ STATE_SCHEMA = {
         'finalists': {'type': 'array', 'items': _SCORED},
         'pick': {'type': 'array', 'items': {'type': 'object'}},
         'picked': {'oneOf': [{'type': 'null'}, _SCORED]},
+        'pick_mode': {'enum': [None, 'test', 'training']},
     },
 }
 
@@ -253,7 +254,7 @@ def best_genome(settings, state):
         'validation_wall_contacts': entry.get('validation_wall_contacts'),
         'validation_episodes': len(validation_episodes(settings)),
         'pick': entry.get('pick'), 'pick_episodes': len(pick_episodes(settings)) if
-        entry.get('pick') else 0,
+        entry.get('pick') else 0, 'pick_mode': state.pick_mode if entry.get('pick') else None,
         'generation': entry['generation'], 'seed': settings.seed,
         'config_hash': settings.config_hash, 'wall_contacts': entry['wall_contacts'],
         'episodes': settings.episodes, 'steps': settings.steps,

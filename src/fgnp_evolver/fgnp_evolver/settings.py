@@ -99,6 +99,7 @@ class Validation:
     episodes: int = _default('validation', 'episodes')
     finalists: int = _default('validation', 'finalists')  # kept for the final pick
     pick_episodes: int = _default('validation', 'pick_episodes')  # the final pick's
+    pick_mode: str = _default('validation', 'pick_mode')  # test or training
 
 
 @dataclass(frozen=True)

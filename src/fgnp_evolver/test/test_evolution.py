@@ -158,8 +158,12 @@ def test_a_run_without_validation_is_refused(validation):
 
 class ScriptedEvaluator:
     # Scores each genome by its `provenance.script`: (fitness, wall contacts) per call.
+    def __init__(self):
+        self.modes = []
+
     def evaluate(self, genomes_played, episodes, settings):
         from fgnp_evolver.fitness import EpisodeScore
+        self.modes.append((settings.learn, settings.epsilon))
         return [EpisodeScore(g['script'][0], {}, g['script'][1], 0.1, 0.5) for g in
                 genomes_played]
 
@@ -179,7 +183,10 @@ def test_the_pick_puts_an_elite_that_touched_a_wall_after_one_that_did_not():
                   'validation_wall_contacts': 2, 'fitness': 1.0, 'breakdown': {},
                   'wall_contacts': 0}]
     state = EvolutionState(4, [], {}, best=finalists[0], finalists=finalists)
-    final_pick(config, state, ScriptedEvaluator())
+    evaluator = ScriptedEvaluator()
+    final_pick(config, state, evaluator)
+    # Played as the held-out episodes are: the controller's test mode.
+    assert evaluator.modes == [(True, 0.1)] and state.pick_mode == 'test'
     assert state.picked['genome'] == {'script': (700.0, 0)}
     assert [row['picked'] for row in state.pick] == [False, False, True]
     assert state.pick[0]['pick_wall_contacts'] == 3
@@ -412,3 +419,34 @@ def test_a_checkpoint_whose_config_was_edited_or_does_not_fit_is_refused(tmp_pat
     result = evolve_command('--resume', str(tmp_path), cwd=tmp_path)
     assert result.returncode == 2 and 'Traceback' not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_the_pick_plays_in_the_configured_mode_and_a_finished_run_is_picked_again(tmp_path):
+    training = small_config(validation=dict(SMALL['validation'], pick_mode='training'))
+    state = run(tmp_path, training)
+    assert state.pick_mode == 'training'
+    history, finalists = list(state.history), list(state.finalists)
+    greedy = [row['pick_fitness'] for row in state.pick]
+
+    class Recording(LocalEvaluator):
+        def evaluate(self, genomes_played, episodes, settings):
+            played.append((len(genomes_played), len(episodes), settings.learn))
+            return super().evaluate(genomes_played, episodes, settings)
+    played = []
+    saved, state = load_checkpoint(tmp_path)
+    with Recording(1) as evaluator:
+        state = evolve(small_config(), evaluator, state, [RunDirectoryReporter(tmp_path)],
+                       clock=ticking_clock())
+    # Only the pick, in test mode: the same finalists on the same 6 episodes.
+    assert played == [(len(finalists), 6, True)]
+    assert state.pick_mode == 'test' and state.history == history
+    assert state.finalists == finalists
+    assert [row['pick_fitness'] for row in state.pick] != greedy
+    best = genomes.load(tmp_path / 'best.json')
+    assert best['provenance']['pick_mode'] == 'test'
+    assert load_checkpoint(tmp_path)[1].pick_mode == 'test'
+    # Picked in its own mode already: nothing is played again.
+    played.clear()
+    with Recording(1) as evaluator:
+        evolve(small_config(), evaluator, state)
+    assert played == []
