@@ -13,6 +13,8 @@ so a default that is written nowhere in a config never changes its hash.
 import copy
 from dataclasses import dataclass, field, fields
 
+from fgnp_controller.genome import DEFAULT_JUDGEMENT_SETS
+
 from .config import config_hash, load_config, merge, SCHEMA, TEST_MODE_PROPERTIES, validate
 from .evaluation import EvaluationSettings
 from .fitness import FitnessConfig
@@ -153,7 +155,7 @@ class RunSettings:
     genome: GenomeSettings
     world: dict  # WorldConfig settings that differ from its defaults
     fitness: FitnessConfig
-    validation: Validation  # None: no validation
+    validation: Validation | None  # None: no validation
     test: TestSettings
     backend: str
     workers: int  # local processes; 0: one per core
@@ -197,7 +199,6 @@ class RunSettings:
 
     def genome_settings(self):
         """Return the keyword settings every random genome of the run carries."""
-        from fgnp_controller.genome import DEFAULT_JUDGEMENT_SETS
         return {'model': self.genome.fuzzy_rl_model,
                 'steering_gain': self.genome.steering_gain,
                 'speed_levels': self.fitness.speed_levels,

@@ -15,7 +15,9 @@ controllers:
   fuzzy_rl_only: {kind: fuzzy_rl_only}     # arm (c)
   rules: {kind: rules}                     # arm (d)
   gnp_fuzzy_rl: {kind: arm, arm: gnp_fuzzy_rl, results: results/paper}       # (a)
-  # gnp_learned: {kind: arm, arm: gnp_learned, results: results/paper}  (once it has runs)
+  gnp_no_fuzzy_rl: {kind: arm, arm: gnp_no_fuzzy_rl, results: results/paper}  # (b)
+  cmaes_network: {kind: arm, arm: cmaes_network, results: results/paper}      # (e)
+  gnp_learned: {kind: arm, arm: gnp_learned, results: results/paper}          # (f)
   gnp_orbit: {kind: arm, arm: gnp_orbit, results: results/paper}
 variants:
   default: {}
