@@ -22,11 +22,13 @@ arms:
     genome: genome_no_fuzzy_rl.yaml
   gnp_orbit:
     kind: evolve
-    genome: genome.yaml
-    config: evolve_orbit.yaml
+    config: evolve.yaml
   cmaes_network:
     kind: evolve
     config: evolve_cmaes.yaml
+  gnp_learned:
+    kind: evolve
+    config: evolve_learned.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:

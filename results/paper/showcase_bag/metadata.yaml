@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 16666667000
-    message_count: 6004
+    message_count: 6003
     path: showcase_bag.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 6004
+  message_count: 6003
   relative_file_paths:
   - showcase_bag.mcap
   ros_distro: rosbags
@@ -134,7 +134,7 @@ rosbag2_bagfile_information:
       type: fgnp_msgs/msg/ActiveNode
       type_description_hash: 
         RIHS01_6633764bf5b3121ccf7889217b446c33cc47609f760b4cf3014557489bd21236
-  - message_count: 1001
+  - message_count: 1000
     topic_metadata:
       name: /clock
       offered_qos_profiles:
