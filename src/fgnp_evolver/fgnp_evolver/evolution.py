@@ -167,10 +167,10 @@ def expected_pick_mode(settings):
 
 def picked_in_another_mode(settings, state):
     """Return whether a finished run was picked in another mode than its settings' own."""
-    # A checkpoint written before the pick had a mode was picked in training mode.
+    # A checkpoint written before the pick had a mode was picked in training mode; a
+    # finished one without a pick is picked too.
     return bool(state.generation == settings.generations and state.finalists and
-                state.picked and expected_pick_mode(settings) not in
-                (None, state.pick_mode or 'training'))
+                expected_pick_mode(settings) not in (None, state.pick_mode or 'training'))
 
 
 def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
