@@ -98,10 +98,10 @@ def controller(processes, namespace, *parameters, remaps=(), direct=False):
     return processes.start(*argv)
 
 
-def stop_cleanly(processes, *children):
+def stop_cleanly(processes, *children, timeout=15.0):
     errors = []
     for child in children:
-        code, _, err = processes.stop(child, signal.SIGINT)
+        code, _, err = processes.stop(child, signal.SIGINT, timeout=timeout)
         assert code == 0 and 'Traceback' not in err, err
         errors.append(err)
     return errors
@@ -183,7 +183,10 @@ def test_twenty_pairs_started_at_the_same_instant_each_play_their_episode(
         children.append(controller(processes, f'/fit_s{k}', 'auto_reset:=false', direct=True))
     observer.wait(lambda: len(done) == count, 'every start-up episode to its end', 240)
     assert set(done.values()) == {30}
-    stop_cleanly(processes, *children)
+    # 40 nodes and the observer on two cores: on a fresh-clone CI run one simulator took
+    # longer than 15 s to finish after its SIGINT (it exited cleanly in every rerun here,
+    # 9 of 9); a clean exit is what is checked, not how fast.
+    stop_cleanly(processes, *children, timeout=60.0)
 
 
 def test_a_renamed_simulator_says_so_and_a_remap_reaches_it(observer, processes):
