@@ -13,6 +13,8 @@ from rclpy.clock import Clock, ClockType
 VELOCITY_TYPES = {False: (Twist, 'geometry_msgs/msg/Twist'),
                   True: (TwistStamped, 'geometry_msgs/msg/TwistStamped')}
 TYPE_CHECK_PERIOD = 1.0  # s between two looks for cmd_vel endpoints of the other type
+# What the graph says of an endpoint whose node it has not heard of yet (rmw_dds_common).
+UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'
 
 
 def velocity_type_mismatch(node, stamped, endpoints):
@@ -24,8 +26,10 @@ def velocity_type_mismatch(node, stamped, endpoints):
     """
     expected = VELOCITY_TYPES[stamped][1]
     topic = node.resolve_topic_name('cmd_vel')
+    # An endpoint whose node is not known yet is said at the next look, by its name: said
+    # now, the same finding would come twice, once nameless.
     others = sorted({f'{e.node_namespace.rstrip("/")}/{e.node_name}' for e in endpoints(topic)
-                     if e.topic_type != expected})
+                     if e.topic_type != expected and e.node_name != UNKNOWN_NODE})
     if not others:
         return None
     return (f'{", ".join(others)} on {topic} speak another type than {expected} '
