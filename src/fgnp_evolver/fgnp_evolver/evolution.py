@@ -162,7 +162,8 @@ def final_pick(settings, state, evaluator):
 
 def expected_pick_mode(settings):
     """Return the mode the run's final pick is played in (None: the run has no pick)."""
-    return settings.validation.pick_mode if pick_episodes(settings) else None
+    validation = settings.validation
+    return validation.pick_mode if validation and validation.pick_episodes else None
 
 
 def picked_in_another_mode(settings, state):
@@ -256,9 +257,10 @@ def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
     return state
 
 
-def held_out_episodes(settings):
-    """Return the run's held-out test episodes (a seed stream of their own)."""
-    return episodes_for(settings.seed, TEST_STREAM, 0, settings.test.episodes, settings.steps)
+def held_out_episodes(settings, count=None):
+    """Return the run's held-out test episodes (a seed stream of their own), or `count`."""
+    count = settings.test.episodes if count is None else count
+    return episodes_for(settings.seed, TEST_STREAM, 0, count, settings.steps)
 
 
 def held_out_test(settings, state, evaluator):

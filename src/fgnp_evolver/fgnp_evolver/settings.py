@@ -225,4 +225,4 @@ _SECTIONS = {'selection': Selection, 'hill_climbing': HillClimbing, 'genome': Ge
 
 
 def _top_default(key):
-    return copy.deepcopy(SCHEMA['properties'][key]['default'])
+    return copy.deepcopy(_schema_node((key,))['default'])

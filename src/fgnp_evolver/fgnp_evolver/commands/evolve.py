@@ -90,11 +90,10 @@ def make_evaluator(settings, args, node):
 
 def record_best(settings, best, directory):
     """Replay the best genome's held-out test episodes in process and write them as a bag."""
-    from ..evaluation import episodes_for, TEST_STREAM
+    from ..evolution import held_out_episodes
     from ..recording import record_episodes
     # A run without a held-out test still records one episode of that stream.
-    episodes = episodes_for(settings.seed, TEST_STREAM, 0, settings.test.episodes or 1,
-                            settings.steps)
+    episodes = held_out_episodes(settings, settings.test.episodes or 1)
     played = record_episodes(directory, without_provenance(best), episodes,
                              settings.evaluation(test=True))
     print(f'recorded the best individual on {len(played)} held-out episodes: {directory}')
