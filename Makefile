@@ -36,9 +36,10 @@ evolve-learned: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
 		--config src/fgnp_evolver/config/evolve_learned.yaml $(ARGS)
 
-# Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0.
+# Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
+# (shadow_ball last: its training starts from hold_ball's model).
 models: build
-	@$(ENV) && for behaviour in pursuit approach_ball hold_ball escape_wall; do \
+	@$(ENV) && for behaviour in pursuit approach_ball hold_ball escape_wall shadow_ball; do \
 		ros2 run fgnp_controller train_behaviour --behaviour $$behaviour --seed 0 \
 			-o src/fgnp_controller/models/$${behaviour}_default.json || exit 1; done
 

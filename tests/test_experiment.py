@@ -130,7 +130,8 @@ def test_the_learned_arm_evolves_the_paper_nodes_with_the_learned_ones(results):
     where, _ = results
     for seed in (0, 1):
         best = genomes.load(where / 'results' / 'gnp_learned' / f'seed_{seed}' / 'best.json')
-        assert {'approach_ball', 'hold_ball', 'escape_wall', 'wall_distance', 'fuzzy_rl'} <= \
+        assert {'approach_ball', 'hold_ball', 'escape_wall', 'shadow_ball', 'wall_distance',
+                'fuzzy_rl'} <= \
             {node['type'] for node in best['nodes']}
         assert 'orbit' not in {node['type'] for node in best['nodes']}
         # The arm's own fuzzy sets of the ball distance (config/evolve_learned.yaml).

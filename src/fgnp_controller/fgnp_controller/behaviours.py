@@ -28,7 +28,16 @@ hold_ball       |angle|, distance      speed, turn rate     +0.4 within 10 cm at
 escape_wall     |angle_from_wall|,     speed, turn rate     -0.2 a decision, -1 more in the
                 distance_to_wall       (mirrored by side)   15 cm band; ends facing away 20
                                                             cm or more out, -20 on contact
+shadow_ball     hold_ball's two,       speed, turn rate     Algorithm 1's terms over 15
+                distance_to_wall,      (mirrored by side)   (Fa1 to Fa4), -1 nearer than
+                angle_from_wall                             7 cm; ends -3 on touching or
+                (mirrored by side)                          losing the ball, -20 on contact
 ==============  =====================  ===================  ==============================
+
+hold_ball, approach_ball and escape_wall are trained on an open field or from poses near one
+wall; shadow_ball on the real field, starting from hold_ball's model (`Training.warm_start`).
+After training, each rule of the four keeps its `KEPT_CANDIDATES` best actions, the ones
+exploring in test mode may try (`Training.candidates`).
 
 "Mirrored by side": the features use the magnitude of the angle and the turn is signed by its
 side, so the ball (or wall) on the left and on the right are one case learnt once. ROS-free;
@@ -124,6 +133,18 @@ def ball_features(o):
     return (abs(o.angle_to_ball), o.distance_to_ball)
 
 
+def shadow_features(o):
+    """
+    Return shadow_ball's inputs: hold_ball's two, the nearest wall's distance (m) and angle.
+
+    The wall's angle is `angle_from_wall` mirrored by the ball's side (rad, positive: the
+    robot heads to the wall's left with the ball on its left, or the mirror image), so that
+    an orbit towards a wall and one away from it are told apart, learnt once for both sides.
+    """
+    return (abs(o.angle_to_ball), o.distance_to_ball, o.distance_to_wall,
+            side(o.angle_to_ball) * o.angle_from_wall)
+
+
 def wall_features(o):
     """Return escape_wall's inputs: |angle from the nearest wall| (rad), distance to it (m)."""
     return (abs(o.angle_from_wall), o.distance_to_wall)
@@ -198,6 +219,23 @@ def hold_reward(before, after, change):
     return reward - (after.distance_to_ball < TOO_NEAR), False
 
 
+def shadow_reward(before, after, change):
+    """Algorithm 1's terms near the ball, walls included; a wall contact costs 20."""
+    # Fa1 (+20 within Dw1 facing away), Fa2 (+6 at S1 within Db1), Fa3 (-50 within Dw2),
+    # Fa4 (-15 moving away), over 15, as the fitness pays them step by step; the ball's
+    # behaviours end the episode on a touch (-3) and on losing the ball. A contact ends it
+    # at -20: more than the band costs on any way out, so a crash never looks cheaper.
+    if wall_gap(after) < CONTACT_GAP:
+        return -20.0, True
+    if touched_ball(before, after) or lost(after):
+        return -3.0, True
+    facing_away = abs(after.angle_from_wall) > math.pi / 2
+    bonus = 20.0 * (after.distance_to_wall < OUT_OF_BAND and facing_away) / 15.0
+    reward = _algorithm_1_terms(before, after,
+                                after.distance_to_ball < NEAR and change.speed == S1)
+    return reward + bonus - (after.distance_to_ball < TOO_NEAR), False
+
+
 def escape_reward(before, after, change):
     """Leave the wall band facing away, soon: every decision costs, a contact 20."""
     # Costs only, no prize for escaping: used on and on, a prize could be won again and
@@ -241,6 +279,31 @@ def hold_start(world, seed):
     robot = Pose(ball_x + distance * math.cos(around), ball_y + distance * math.sin(around),
                  rng.uniform(-math.pi, math.pi))
     return world.reset(seed=seed, robot=robot, ball=Pose(ball_x, ball_y))
+
+
+SHADOW_BALL_CLEARANCE = 0.06  # m: shadow_ball's balls start this far from every wall or more
+SHADOW_ROBOT_CLEARANCE = 0.07  # m: ... and its robot (a corner just off the wall)
+
+
+def shadow_start(world, seed):
+    """
+    Place a still ball anywhere on the real field, the robot near it as hold_start does.
+
+    The ball at least 6 cm from every wall (a third of the starts within 25 cm of one), the
+    robot 7.8 to 50 cm from it at any bearing and heading, its centre 7 cm or more from the
+    walls (drawn again until it is).
+    """
+    rng = np.random.default_rng(seed)
+    hl, hw = world.half_length, world.half_width
+    while True:
+        ball_x = rng.uniform(SHADOW_BALL_CLEARANCE - hl, hl - SHADOW_BALL_CLEARANCE)
+        ball_y = rng.uniform(SHADOW_BALL_CLEARANCE - hw, hw - SHADOW_BALL_CLEARANCE)
+        distance = rng.uniform(0.078, 0.13) if rng.random() < 0.5 else rng.uniform(0.13, 0.5)
+        around = rng.uniform(-math.pi, math.pi)
+        x, y = ball_x + distance * math.cos(around), ball_y + distance * math.sin(around)
+        if abs(x) <= hl - SHADOW_ROBOT_CLEARANCE and abs(y) <= hw - SHADOW_ROBOT_CLEARANCE:
+            return world.reset(seed=seed, robot=Pose(x, y, rng.uniform(-math.pi, math.pi)),
+                               ball=Pose(ball_x, ball_y))
 
 
 def _beside_wall(world, rng, wall, distance):
@@ -289,6 +352,14 @@ class Training:
     discount: float
     online_learning_rate: float  # the model's rate when it learns online in test mode
     speeds: tuple = ()  # a steering-only behaviour drives at these, cycled over episodes
+    # The shipped model training starts from: its inputs are this behaviour's first ones and
+    # its actions its first ones; its q-values hold for every set of the inputs it lacks, and
+    # an action it lacks starts at its rule's least value (the greedy policy is kept).
+    warm_start: str = ''
+    # After training, each rule keeps only its `candidates` best actions (0: every action):
+    # exploring in test mode then tries what training found plausible in that state, not
+    # every action anywhere (`FuzzyQModel.keep_best`); the greedy policy is the same.
+    candidates: int = 0
 
 
 @dataclass(frozen=True)
@@ -320,6 +391,10 @@ def _deg(*values):
     return tuple(math.radians(v) for v in values)
 
 
+# The actions a learned ball or wall behaviour's rule keeps after training (measured: with
+# all 18 of hold_ball's, exploring at epsilon 0.05 let the distance grow on 14 % of its
+# steps, greedy on 0.4 %; see docs/controller.md).
+KEPT_CANDIDATES = 3
 SPEED = FuzzyOutput('speed', 'strongest')  # m/s: one of the levels, never between them
 TURN_RATE = FuzzyOutput('turn_rate', 'mean')  # rad/s
 _SPINS = ((0.0, 8.0), (0.0, 20.0))  # turns on the spot, rad/s
@@ -347,7 +422,8 @@ APPROACH_BALL = Behaviour(
     done=arrived,
     start=approach_start, world=OPEN_FIELD,
     training=Training(episodes=8000, steps=300, hold=3, epsilon_start=0.3, epsilon_end=0.01,
-                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01))
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
+                      candidates=KEPT_CANDIDATES))
 
 HOLD_BALL = Behaviour(
     name='hold_ball', summary='circle the ball at about 8 cm without touching it',
@@ -360,7 +436,8 @@ HOLD_BALL = Behaviour(
     done=lost,
     start=hold_start, world=OPEN_FIELD,
     training=Training(episodes=20000, steps=300, hold=2, epsilon_start=0.3, epsilon_end=0.01,
-                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01))
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
+                      candidates=KEPT_CANDIDATES))
 
 ESCAPE_WALL = Behaviour(
     name='escape_wall', summary='turn away from a near wall, on the spot where it must',
@@ -372,9 +449,25 @@ ESCAPE_WALL = Behaviour(
     done=escaped,
     start=escape_start, world=WorldConfig(),
     training=Training(episodes=10000, steps=200, hold=2, epsilon_start=0.3, epsilon_end=0.01,
-                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01))
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
+                      candidates=KEPT_CANDIDATES))
 
-BEHAVIOURS = {b.name: b for b in (PURSUIT, APPROACH_BALL, HOLD_BALL, ESCAPE_WALL)}
+SHADOW_BALL = Behaviour(
+    name='shadow_ball',
+    summary='keep beside the ball anywhere on the field: circle it, turn back or wait by a wall',
+    inputs=HOLD_BALL.inputs + (('distance_to_wall', (0.05, 0.10, 0.15, 0.20, 0.30)),
+                               ('side_angle_from_wall', _deg(-180, -90, 0, 90, 180))),
+    outputs=(SPEED, TURN_RATE),
+    actions=HOLD_BALL.actions,
+    features=shadow_features, command=ball_side_command, reward=shadow_reward,
+    done=lost,
+    start=shadow_start, world=WorldConfig(),
+    training=Training(episodes=20000, steps=300, hold=2, epsilon_start=0.05, epsilon_end=0.005,
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
+                      warm_start='hold_ball_default', candidates=KEPT_CANDIDATES))
+
+BEHAVIOURS = {b.name: b for b in (PURSUIT, APPROACH_BALL, HOLD_BALL, ESCAPE_WALL,
+                                  SHADOW_BALL)}
 
 
 def observation_of(world, state):

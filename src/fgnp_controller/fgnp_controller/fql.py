@@ -8,11 +8,15 @@ is the product of its sets' degrees, so at most 2^n rules fire and their degrees
 Each rule i holds a q-value q[i, a] for every candidate action `actions[a]`, a tuple with one
 value per output. For an input x with firing degrees phi_i:
 
-* each fired rule chooses an action a_i (greedily, or epsilon-greedily when exploring);
+* each fired rule chooses an action a_i among its candidates (greedily, or epsilon-greedily
+  when exploring: a uniform draw among them); a rule's candidates are every action, or the
+  subset a trainer kept (`keep_best`: the actions it learnt to value most there, so that
+  exploring in test mode tries what training found plausible, not every action anywhere);
 * an output combined by `mean` is the firing-weighted mean sum_i phi_i * actions[a_i];
   one combined by `strongest` is the value of the action of the most strongly fired rule
   (a discrete output, such as a speed level, stays one of its levels);
-* Q(x) = sum_i phi_i q[i, a_i], and V(x') = sum_i phi'_i max_a q[i, a];
+* Q(x) = sum_i phi_i q[i, a_i], and V(x') = sum_i phi'_i max_a q[i, a] (a among i's
+  candidates);
 * after the reward r, with delta = r + discount * V(x') - Q(x) (r - Q(x) when the step ended
   the episode), each fired rule learns q[i, a_i] += learning_rate * delta * phi_i.
 
@@ -88,12 +92,13 @@ class FuzzyQModel:
     """A fuzzy Q-learning model; see the module docstring."""
 
     def __init__(self, inputs, actions, q=None, learning_rate=0.1, discount=0.9,
-                 training=None, outputs=(STEERING,)):
+                 training=None, outputs=(STEERING,), candidates=None):
         """
         Build a model; `q` defaults to zeros (rules x actions).
 
         `inputs`: (name, centers) pairs; `outputs`: (name, combine) pairs; `actions`: one
-        tuple of output values each (a plain number for a model of one output).
+        tuple of output values each (a plain number for a model of one output);
+        `candidates`: per rule, the indices of the actions it may choose (None: all).
         """
         self.inputs = tuple(FuzzyInput(_name(name, 'an input name'),
                                        tuple(float(c) for c in centers))
@@ -140,6 +145,7 @@ class FuzzyQModel:
         self.learning_rate = float(learning_rate)
         self.discount = float(discount)
         self.training = dict(training or {})
+        self.candidates = None if candidates is None else _candidates(candidates, shape)
         self.skipped_updates = 0  # updates refused because they left the finite range
         self._strides = tuple(math.prod(self.shape[k + 1:]) for k in range(len(self.shape)))
         self._corners = tuple(itertools.product((0, 1), repeat=len(self.shape)))
@@ -148,9 +154,9 @@ class FuzzyQModel:
                               for k, o in enumerate(self.outputs))
         self._pursuit_like = len(self.inputs) == 1 and self.outputs[0].combine == 'mean' and \
             len(self.outputs) == 1
-        best = np.argmax(self.q, axis=1)
-        self._greedy_action = best.tolist()
-        self._best_value = self.q[np.arange(rules), best].tolist()
+        self._greedy_action = [0] * rules
+        self._best_value = [0.0] * rules
+        self._refresh(range(rules))
 
     @property
     def names(self):
@@ -158,11 +164,34 @@ class FuzzyQModel:
         return tuple(i.name for i in self.inputs), tuple(o.name for o in self.outputs)
 
     def _refresh(self, rules):
-        q = self.q
+        q, candidates = self.q, self.candidates
         for rule in rules:
-            best = int(np.argmax(q[rule]))
+            if candidates is None:
+                best = int(np.argmax(q[rule]))
+            else:
+                allowed = candidates[rule]
+                best = allowed[int(np.argmax(q[rule, list(allowed)]))]
             self._greedy_action[rule] = best
             self._best_value[rule] = float(q[rule, best])
+
+    def keep_best(self, count):
+        """
+        Restrict every trained rule's candidates to its `count` best actions by q-value.
+
+        A rule whose q-values are all still 0 (training never reached it) keeps every
+        action. The greedy policy is unchanged (each rule's best action is kept); what
+        changes is what exploring can try. Ties go to the lower action index.
+        """
+        if not 1 <= count <= len(self.actions):
+            raise ModelError(f'a rule keeps 1 to {len(self.actions)} actions, got {count}')
+        kept = []
+        for row in self.q:
+            if not np.any(row):
+                kept.append(tuple(range(len(self.actions))))
+            else:
+                kept.append(tuple(sorted(np.argsort(-row, kind='stable')[:count].tolist())))
+        self.candidates = tuple(kept)
+        self._refresh(range(len(self.q)))
 
     # -- inference -------------------------------------------------------------------------
 
@@ -223,15 +252,20 @@ class FuzzyQModel:
         """Return (outputs, Firing): each fired rule explores with probability epsilon."""
         rules, degrees = self.fire(x)
         chosen = []
+        candidates = self.candidates
         for rule in rules:
             if epsilon > 0.0 and rng.random() < epsilon:
-                chosen.append(int(rng.integers(len(self.actions))))
+                if candidates is None:
+                    chosen.append(int(rng.integers(len(self.actions))))
+                else:
+                    allowed = candidates[rule]
+                    chosen.append(allowed[int(rng.integers(len(allowed)))])
             else:
                 chosen.append(self._greedy_action[rule])
         return self._combine(degrees, chosen), Firing(rules, degrees, tuple(chosen))
 
     def value(self, x):
-        """Return V(x) = sum_i phi_i max_a q[i, a]."""
+        """Return V(x) = sum_i phi_i max_a q[i, a], a among rule i's candidates."""
         rules, degrees = self.fire(x)
         best = self._best_value
         return sum(d * best[r] for r, d in zip(rules, degrees))
@@ -266,7 +300,7 @@ class FuzzyQModel:
 
     def to_dict(self):
         """Return the model as a JSON-ready dict."""
-        return {
+        document = {
             'format': FORMAT, 'version': VERSION,
             'inputs': [{'name': i.name, 'centers': list(i.centers)} for i in self.inputs],
             'outputs': [{'name': o.name, 'combine': o.combine} for o in self.outputs],
@@ -274,6 +308,9 @@ class FuzzyQModel:
             'q': self.q.tolist(), 'learning_rate': self.learning_rate,
             'discount': self.discount, 'training': self.training,
         }
+        if self.candidates is not None:
+            document['candidates'] = [list(c) for c in self.candidates]
+        return document
 
     @classmethod
     def from_dict(cls, document):
@@ -318,11 +355,17 @@ class FuzzyQModel:
         if not all(_finite_float(v) for v in numbers):
             raise ModelError('every number of a Fuzzy-RL model must be finite and within '
                              f'+-{MAX_MAGNITUDE:g}')
+        candidates = document.get('candidates')
+        if candidates is not None and (not isinstance(candidates, list) or not all(
+                isinstance(c, list) and all(isinstance(a, int) and not isinstance(a, bool)
+                                            for a in c) for c in candidates)):
+            raise ModelError("'candidates' must be a list of lists of action indices")
         try:
             return cls([(i.get('name'), i['centers']) for i in inputs], actions, rows,
                        document.get('learning_rate', 0.1), document.get('discount', 0.9),
                        document.get('training'),
-                       [(o.get('name'), o.get('combine', 'mean')) for o in outputs])
+                       [(o.get('name'), o.get('combine', 'mean')) for o in outputs],
+                       candidates)
         except (TypeError, ValueError, OverflowError) as error:
             raise ModelError(str(error)) from None
 
@@ -330,7 +373,7 @@ class FuzzyQModel:
         """Return an independent model with the same values (online learning changes one)."""
         return FuzzyQModel([tuple(i) for i in self.inputs], self.actions, self.q.copy(),
                            self.learning_rate, self.discount, self.training,
-                           [tuple(o) for o in self.outputs])
+                           [tuple(o) for o in self.outputs], self.candidates)
 
     def save(self, path):
         """Write the model as JSON."""
@@ -342,6 +385,23 @@ class FuzzyQModel:
         """Read a model from a JSON file."""
         from .jsonio import read_json
         return cls.from_dict(read_json(path))
+
+
+def _candidates(candidates, shape):
+    # Per rule, a non-empty list of distinct action indices in range, kept sorted.
+    rules, actions = shape
+    if len(candidates) != rules:
+        raise ModelError(f"'candidates' must hold one list per rule ({rules}), "
+                         f'got {len(candidates)}')
+    kept = []
+    for allowed in candidates:
+        allowed = tuple(sorted(int(a) for a in allowed))
+        if not allowed or len(set(allowed)) != len(allowed) or allowed[0] < 0 or \
+                allowed[-1] >= actions:
+            raise ModelError('every rule has at least one candidate, each a distinct action '
+                             f'index from 0 to {actions - 1}')
+        kept.append(allowed)
+    return tuple(kept)
 
 
 def default_partition(rules=9, actions_deg=(-90, -60, -30, -15, 0, 15, 30, 60, 90)):

@@ -25,7 +25,7 @@ import numpy as np
 from tqdm import tqdm
 
 from .behaviours import (ARRIVED, BEHAVIOURS, escaped, GREW, NEAR, observation_of, S1,
-                         touched_ball)
+                         touched_ball, WALL_BAND)
 from .fql import FuzzyQModel
 from .genome import DEFAULT_STEERING_GAIN
 
@@ -36,6 +36,27 @@ ESCAPE_STEPS = 60  # control steps (1 s): escape_wall's figure counts an escape 
 def untrained_model(behaviour):
     """Return a model of the behaviour's partition and actions with every q-value 0."""
     return FuzzyQModel(behaviour.inputs, behaviour.actions, outputs=behaviour.outputs)
+
+
+def warm_model(behaviour, start):
+    """
+    Return a model of the behaviour that starts from the trained model `start`.
+
+    `start`'s inputs must be the behaviour's first inputs and its actions the behaviour's
+    first actions: each of its rules' q-values is copied to every rule that adds a set of the
+    other inputs, and an action it lacks starts at the rule's least value.
+    """
+    model = untrained_model(behaviour)
+    count = len(start.inputs)
+    if [tuple(i) for i in start.inputs] != [tuple(i) for i in model.inputs[:count]] or \
+            start.actions != model.actions[:len(start.actions)]:
+        raise ValueError(f'a {behaviour.name} model cannot start from a model of other '
+                         'inputs or actions')
+    copies = math.prod(model.shape[count:])
+    q = np.repeat(start.q, copies, axis=0)
+    extra = len(model.actions) - len(start.actions)
+    model.q = np.hstack([q, np.repeat(q.min(axis=1, keepdims=True), extra, axis=1)])
+    return FuzzyQModel(model.inputs, model.actions, model.q, outputs=model.outputs)
 
 
 def world_command(change, drive_speed, gain=DEFAULT_STEERING_GAIN,
@@ -51,7 +72,11 @@ def train(behaviour, seed=0, progress=False, **settings):
     from fgnp_sim.world import World
     training = replace(behaviour.training, **settings)
     episodes, hold = training.episodes, training.hold
-    model = untrained_model(behaviour)
+    if training.warm_start:
+        from .genome import installed_model
+        model = warm_model(behaviour, installed_model(training.warm_start))
+    else:
+        model = untrained_model(behaviour)
     model.learning_rate, model.discount = training.learning_rate, training.discount
     world = World(behaviour.world)
     seeds = np.random.SeedSequence(seed)
@@ -87,6 +112,8 @@ def train(behaviour, seed=0, progress=False, **settings):
             if ended or touched:
                 break
         bar.set_postfix(epsilon=f'{epsilon:.3f}')
+    if training.candidates:
+        model.keep_best(training.candidates)
     model.learning_rate = training.online_learning_rate
     model.training = {
         'command': f'ros2 run fgnp_controller train_behaviour --behaviour {behaviour.name}',
@@ -108,11 +135,12 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
     mean |angle to the ball| over the second half of the steps played (rad); shares of
     episodes that arrived within ARRIVED at S1 untouched, touched the ball, touched a wall,
     escaped (facing away, OUT_OF_BAND out, within ESCAPE_STEPS); shares of the `steps` of
-    every episode within NEAR of the ball and with a growing distance.
+    every episode within NEAR of the ball, with a growing distance, within WALL_BAND of a wall.
     """
     from fgnp_sim.world import World
     world = World(behaviour.world)
-    counts = dict.fromkeys(('arrived', 'touched', 'contact', 'escaped', 'near', 'grew'), 0)
+    counts = dict.fromkeys(('arrived', 'touched', 'contact', 'escaped', 'near', 'grew',
+                            'band'), 0)
     angles = []
     for seed in seeds:
         observation = observation_of(world, behaviour.start(world, seed))
@@ -128,6 +156,7 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
             contact = contact or state.wall_contact
             counts['near'] += after.distance_to_ball < NEAR
             counts['grew'] += after.distance_to_ball - observation.distance_to_ball > GREW
+            counts['band'] += after.distance_to_wall < WALL_BAND
             _, ended = behaviour.reward(observation, after, change)
             observation = after
             if ended:
@@ -143,6 +172,7 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
                                                       'escaped')}
     result.update(near=counts['near'] / (episodes * steps),
                   grew=counts['grew'] / (episodes * steps),
+                  band=counts['band'] / (episodes * steps),
                   mean_abs_angle=float(np.mean(angles)))
     return result
 
@@ -153,6 +183,7 @@ REPORTED = {
     'approach_ball': ('arrived', 'touched'),
     'hold_ball': ('near', 'grew', 'touched'),
     'escape_wall': ('escaped', 'contact'),
+    'shadow_ball': ('near', 'grew', 'band', 'touched', 'contact'),
 }
 HELD_OUT_SEEDS = range(10**6, 10**6 + 20)
 

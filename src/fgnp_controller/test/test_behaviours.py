@@ -1,16 +1,19 @@
 """
 The learned behaviours: their recipes give the shipped models, which learnt their behaviour.
 
-Each trained afresh by its recipe is the shipped model, and does its behaviour measurably
-better than untrained, against a bar stated per node.
+Each trained afresh by its recipe is the shipped model (shadow_ball's, about 7 minutes, by
+`make models`; here its recipe is checked to be what the shipped model records, and its
+training to be seeded), and does its behaviour measurably better than untrained, against a
+bar stated per node.
 
 The bars are on 20 (pursuit: 10) held-out episodes of the behaviour's own start distribution,
 greedy, a decision every control step as in a GNP (`train_behaviour.figures`).
 """
 
+import dataclasses
 import math
 
-from fgnp_controller import behaviours, genome
+from fgnp_controller import behaviours, genome, train_behaviour
 from fgnp_controller.fql import FuzzyQModel
 from fgnp_controller.train_behaviour import figures, HELD_OUT_SEEDS, train, untrained_model
 import numpy as np
@@ -31,6 +34,7 @@ def test_the_recipe_trained_afresh_is_the_shipped_model(trained, name):
     shipped = genome.installed_model(behaviour.default_model
                                      if name != 'pursuit' else genome.DEFAULT_MODEL)
     assert np.array_equal(trained[name].q, shipped.q)
+    assert trained[name].candidates == shipped.candidates
     assert shipped.training['behaviour'] == name and shipped.training['seed'] == 0
     assert shipped.learning_rate == behaviour.training.online_learning_rate
 
@@ -86,7 +90,61 @@ def test_escape_wall_turns_away_and_leaves_the_band(trained):
     assert after['contact'] <= before['contact']
 
 
-@pytest.mark.parametrize('name', NAMES[1:])
+def test_the_ball_and_wall_behaviours_explore_only_among_their_best_actions():
+    for name in NAMES[1:] + ('shadow_ball',):
+        model = genome.installed_model(behaviours.BEHAVIOURS[name].default_model)
+        kept = behaviours.KEPT_CANDIDATES
+        trained_rules = [k for k, row in enumerate(model.q) if np.any(row)]
+        assert trained_rules and all(len(model.candidates[k]) == kept for k in trained_rules)
+        assert all(int(np.argmax(model.q[k])) in model.candidates[k] for k in trained_rules)
+    # The paper's pursuit node explores among all its actions, as the paper's does.
+    assert genome.installed_model(genome.DEFAULT_MODEL).candidates is None
+
+
+def test_shadow_ball_keeps_beside_the_ball_and_off_the_walls_on_the_real_field():
+    behaviour = behaviours.SHADOW_BALL
+    shipped = genome.installed_model(behaviour.default_model)
+    start = train_behaviour.warm_model(behaviour,
+                                       genome.installed_model(behaviour.training.warm_start))
+    before = figures(behaviour, untrained_model(behaviour), HELD_OUT_SEEDS)
+    blind = figures(behaviour, start, HELD_OUT_SEEDS)  # hold_ball's policy: walls unseen
+    after = figures(behaviour, shipped, HELD_OUT_SEEDS)
+    # Bar: within 10 cm on 65 % of the steps of episodes that start anywhere on the field
+    # near the ball, the distance growing on at most 3 % of them; under half the wall-band
+    # steps of hold_ball's policy it started from (measured: 1.4 % against 4.2 %), and
+    # under half the untrained model's wall contacts. Not fewer contacts than hold_ball's
+    # policy: 2 of the 20 episodes touch a wall (hold_ball's: 1), so a GNP still needs
+    # escape_wall beside a wall.
+    assert before['near'] < 0.1 and after['near'] >= 0.65 and after['grew'] <= 0.03
+    assert after['band'] < 0.5 * blind['band'] and after['contact'] < 0.5 * before['contact']
+
+
+def test_shadow_balls_recipe_is_what_its_shipped_model_records_and_it_is_seeded():
+    behaviour = behaviours.SHADOW_BALL
+    shipped = genome.installed_model(behaviour.default_model)
+    recipe = dataclasses.asdict(behaviour.training)
+    assert {k: shipped.training[k] for k in recipe} == {**recipe, 'speeds': []}
+    assert shipped.training['seed'] == 0
+    assert shipped.learning_rate == behaviour.training.online_learning_rate
+    one, two = (train(behaviour, seed=0, episodes=40) for _ in range(2))
+    assert np.array_equal(one.q, two.q) and one.candidates == two.candidates
+    start = train_behaviour.warm_model(behaviour,
+                                       genome.installed_model(behaviour.training.warm_start))
+    assert not np.array_equal(one.q, start.q)  # it learnt from its 40 episodes
+
+
+def test_a_warm_start_holds_for_every_set_of_the_inputs_it_lacks():
+    behaviour = behaviours.SHADOW_BALL
+    hold = genome.installed_model('hold_ball_default')
+    start = train_behaviour.warm_model(behaviour, hold)
+    for x in ((0.3, 0.09), (1.5, 0.2), (2.5, 0.07)):
+        for wall in ((0.05, -3.0), (0.17, 0.4), (0.6, 2.0)):
+            assert start.greedy(x + wall) == pytest.approx(hold.greedy(x))
+    with pytest.raises(ValueError, match='other inputs or actions'):
+        train_behaviour.warm_model(behaviour, genome.installed_model('escape_wall_default'))
+
+
+@pytest.mark.parametrize('name', NAMES[1:] + ('shadow_ball',))
 def test_a_learned_node_learns_online_from_its_own_reward_in_test_mode(name):
     from fgnp_controller.interpreter import Program
     from fgnp_controller.episode import run_episode

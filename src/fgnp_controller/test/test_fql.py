@@ -171,3 +171,49 @@ def test_the_one_input_shortcut_gives_what_the_general_path_gives():
     rng = np.random.default_rng(0)
     for x in [-2.0, -1.0, -0.6, 0.0, 0.3, 1.0, 2.5, *rng.uniform(-1.5, 1.5, 200)]:
         assert model.greedy((x,)) == model.explore((x,), rng, 0.0)[0]
+
+
+def three_action_model():
+    # Two rules at 0 and 1; actions -1, 0, +1. Rule 0 values them 1, 3, 2; rule 1 is untrained.
+    return FuzzyQModel([('x', [0.0, 1.0])], [-1.0, 0.0, 1.0],
+                       [[1.0, 3.0, 2.0], [0.0, 0.0, 0.0]], learning_rate=0.5, discount=0.0)
+
+
+def test_keep_best_keeps_the_greedy_policy_and_restricts_what_exploring_tries():
+    model = three_action_model()
+    greedy = model.greedy((0.3,))
+    model.keep_best(2)
+    assert model.candidates == ((1, 2), (0, 1, 2))  # an untrained rule keeps every action
+    assert model.greedy((0.3,)) == greedy
+    rng = np.random.default_rng(0)
+    tried = {model.explore((0.0,), rng, 1.0)[1].actions[0] for _ in range(200)}
+    assert tried == {1, 2}  # rule 0 never tries the action it values least
+    untrained = {model.explore((1.0,), rng, 1.0)[1].actions[1] for _ in range(200)}
+    assert untrained == {0, 1, 2}
+
+
+def test_the_greedy_choice_and_the_value_stay_among_the_candidates_while_learning():
+    model = three_action_model()
+    model.keep_best(2)
+    # Action 1 of rule 0 unlearnt down to 0.5 (below action 0's 1.0, not a candidate).
+    model.update(Firing((0, 1), (1.0, 0.0), (1, 0)), (0.0,), -2.0, terminal=True)
+    assert model.q[0, 1] == pytest.approx(0.5)
+    assert model.greedy((0.0,)) == (1.0,)  # action 2 (2.0), not action 0 (1.0)
+    assert model.value((0.0,)) == pytest.approx(2.0)
+
+
+def test_candidates_round_trip_and_bad_ones_are_refused():
+    model = three_action_model()
+    assert 'candidates' not in model.to_dict()  # a model without them reads as before
+    model.keep_best(1)
+    again = FuzzyQModel.from_dict(model.to_dict())
+    assert again.candidates == model.candidates == ((1,), (0, 1, 2))
+    assert model.copy().candidates == model.candidates
+    document = model.to_dict()
+    for candidates, words in (([[1]], 'one list per rule'), ([[1], []], 'at least one'),
+                              ([[3], [0]], 'index from 0 to 2'), ([[1, 1], [0]], 'distinct'),
+                              ([[True], [0]], 'action indices'), ('all', 'action indices')):
+        with pytest.raises(ModelError, match=words):
+            FuzzyQModel.from_dict({**document, 'candidates': candidates})
+    with pytest.raises(ModelError, match='1 to 3'):
+        model.keep_best(0)

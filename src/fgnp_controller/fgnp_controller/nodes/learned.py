@@ -80,5 +80,12 @@ class EscapeWall(LearnedBehaviour):
     behaviour = behaviours.ESCAPE_WALL
 
 
+class ShadowBall(LearnedBehaviour):
+    """Keep beside the ball anywhere on the field, walls included (speed and turn rate)."""
+
+    type_name = 'shadow_ball'
+    behaviour = behaviours.SHADOW_BALL
+
+
 PAPER_TYPES = (FuzzyRL,)
-TYPES = (FuzzyRL, ApproachBall, HoldBall, EscapeWall)
+TYPES = (FuzzyRL, ApproachBall, HoldBall, EscapeWall, ShadowBall)
