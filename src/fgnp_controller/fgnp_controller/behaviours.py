@@ -30,8 +30,9 @@ escape_wall     |angle_from_wall|,     speed, turn rate     -0.2 a decision, -1 
                                                             cm or more out, -20 on contact
 shadow_ball     hold_ball's two,       speed, turn rate     Algorithm 1's terms over 15
                 distance_to_wall,      (mirrored by side)   (Fa1 to Fa4), -1 nearer than
-                angle_from_wall                             7 cm; ends -3 on touching or
-                (mirrored by side)                          losing the ball, -20 on contact
+                angle_from_wall                             7 cm, -20 at a wall (it goes
+                (mirrored by side)                          on); ends -3 on touching or
+                                                            losing the ball
 ==============  =====================  ===================  ==============================
 
 hold_ball, approach_ball and escape_wall are trained on an open field or from poses near one
@@ -220,15 +221,15 @@ def hold_reward(before, after, change):
 
 
 def shadow_reward(before, after, change):
-    """Algorithm 1's terms near the ball, walls included; a wall contact costs 20."""
+    """Algorithm 1's terms near the ball, walls included; a decision at a wall costs 20."""
     # Fa1 (+20 within Dw1 facing away), Fa2 (+6 at S1 within Db1), Fa3 (-50 within Dw2),
     # Fa4 (-15 moving away), over 15, as the fitness pays them step by step; the ball's
-    # behaviours end the episode on a touch (-3) and on losing the ball. A contact ends it
-    # at -20: more than the band costs on any way out, so a crash never looks cheaper.
-    if wall_gap(after) < CONTACT_GAP:
-        return -20.0, True
+    # behaviours end the episode on a touch (-3) and on losing the ball. A decision at a
+    # wall costs 20: more than the band costs on any way out, so a crash never looks cheaper.
     if touched_ball(before, after) or lost(after):
         return -3.0, True
+    if wall_gap(after) < CONTACT_GAP:
+        return -20.0, False  # the episode goes on: it learns to get off the wall
     facing_away = abs(after.angle_from_wall) > math.pi / 2
     bonus = 20.0 * (after.distance_to_wall < OUT_OF_BAND and facing_away) / 15.0
     reward = _algorithm_1_terms(before, after,
@@ -360,6 +361,9 @@ class Training:
     # exploring in test mode then tries what training found plausible in that state, not
     # every action anywhere (`FuzzyQModel.keep_best`); the greedy policy is the same.
     candidates: int = 0
+    # Whether a wall contact ends a training episode. A behaviour that goes on learns what
+    # to do against a wall (a node a GNP loops on can end up there and must get out).
+    ends_at_contact: bool = True
 
 
 @dataclass(frozen=True)
@@ -464,7 +468,8 @@ SHADOW_BALL = Behaviour(
     start=shadow_start, world=WorldConfig(),
     training=Training(episodes=20000, steps=300, hold=2, epsilon_start=0.05, epsilon_end=0.005,
                       learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
-                      warm_start='hold_ball_default', candidates=KEPT_CANDIDATES))
+                      warm_start='hold_ball_default', candidates=KEPT_CANDIDATES,
+                      ends_at_contact=False))
 
 BEHAVIOURS = {b.name: b for b in (PURSUIT, APPROACH_BALL, HOLD_BALL, ESCAPE_WALL,
                                   SHADOW_BALL)}

@@ -5,8 +5,9 @@ One trainer for every learned behaviour (`fgnp_controller.behaviours`): episodes
 fgnp_sim core in process (no DDS), each from the behaviour's start distribution; the model
 acts epsilon-greedily, a decision holds for `hold` control steps (so the actions differ by
 more than the solver noise in what they lead to), and it learns from the behaviour's reward.
-An episode ends when the reward says so, or at a wall contact; one that starts past its
-goal (`Behaviour.done`) is skipped. Epsilon falls linearly from
+An episode ends when the reward says so, or at a wall contact (unless the behaviour learns
+to get off a wall, `Training.ends_at_contact`); one that starts past its goal
+(`Behaviour.done`) is skipped. Epsilon falls linearly from
 `epsilon_start` to `epsilon_end`, the learning rate from `learning_rate` to a tenth of it; the
 written model keeps `online_learning_rate` for learning online in test mode. A behaviour that
 outputs no speed (the pursuit) drives at its `speeds`, cycled over the episodes.
@@ -109,7 +110,7 @@ def train(behaviour, seed=0, progress=False, **settings):
             x = features(after)
             model.update(firing, x, reward, ended)
             observation = after
-            if ended or touched:
+            if ended or (touched and training.ends_at_contact):
                 break
         bar.set_postfix(epsilon=f'{epsilon:.3f}')
     if training.candidates:

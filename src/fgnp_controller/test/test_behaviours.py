@@ -111,12 +111,12 @@ def test_shadow_ball_keeps_beside_the_ball_and_off_the_walls_on_the_real_field()
     after = figures(behaviour, shipped, HELD_OUT_SEEDS)
     # Bar: within 10 cm on 65 % of the steps of episodes that start anywhere on the field
     # near the ball, the distance growing on at most 3 % of them; under half the wall-band
-    # steps of hold_ball's policy it started from (measured: 1.4 % against 4.2 %), and
-    # under half the untrained model's wall contacts. Not fewer contacts than hold_ball's
-    # policy: 2 of the 20 episodes touch a wall (hold_ball's: 1), so a GNP still needs
-    # escape_wall beside a wall.
+    # steps of hold_ball's policy it started from, and no more episodes with a wall contact
+    # (measured: 1 % of the steps in the band against 4 %; no episode with a contact
+    # against 1 of 20, untrained 11).
     assert before['near'] < 0.1 and after['near'] >= 0.65 and after['grew'] <= 0.03
-    assert after['band'] < 0.5 * blind['band'] and after['contact'] < 0.5 * before['contact']
+    assert after['band'] < 0.5 * blind['band'] and after['contact'] <= blind['contact']
+    assert after['contact'] < 0.5 * before['contact']
 
 
 def test_shadow_balls_recipe_is_what_its_shipped_model_records_and_it_is_seeded():
