@@ -290,7 +290,7 @@ def shadow_start(world, seed):
     """
     Place a still ball anywhere on the real field, the robot near it as hold_start does.
 
-    The ball at least 6 cm from every wall (a third of the starts within 25 cm of one), the
+    The ball at least 6 cm from every wall (two starts in five within 25 cm of one), the
     robot 7.8 to 50 cm from it at any bearing and heading, its centre 7 cm or more from the
     walls (drawn again until it is).
     """
