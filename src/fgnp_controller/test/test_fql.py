@@ -195,11 +195,13 @@ def test_keep_best_keeps_the_greedy_policy_and_restricts_what_exploring_tries():
 def test_the_greedy_choice_and_the_value_stay_among_the_candidates_while_learning():
     model = three_action_model()
     model.keep_best(2)
-    # Action 1 of rule 0 unlearnt down to 0.5 (below action 0's 1.0, not a candidate).
+    # Both candidates of rule 0 unlearnt below action 0's 1.0 (not a candidate): action 1
+    # down to 0.5, action 2 down to 0.0.
     model.update(Firing((0, 1), (1.0, 0.0), (1, 0)), (0.0,), -2.0, terminal=True)
-    assert model.q[0, 1] == pytest.approx(0.5)
-    assert model.greedy((0.0,)) == (1.0,)  # action 2 (2.0), not action 0 (1.0)
-    assert model.value((0.0,)) == pytest.approx(2.0)
+    model.update(Firing((0, 1), (1.0, 0.0), (2, 0)), (0.0,), -2.0, terminal=True)
+    assert model.q[0].tolist() == pytest.approx([1.0, 0.5, 0.0])
+    assert model.greedy((0.0,)) == (0.0,)  # action 1 (0.5), not action 0 (1.0)
+    assert model.value((0.0,)) == pytest.approx(0.5)
 
 
 def test_candidates_round_trip_and_bad_ones_are_refused():
