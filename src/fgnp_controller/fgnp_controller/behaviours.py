@@ -221,15 +221,19 @@ def hold_reward(before, after, change):
 
 
 def shadow_reward(before, after, change):
-    """Algorithm 1's terms near the ball, walls included; a decision at a wall costs 20."""
+    """Algorithm 1's terms near the ball, walls included; a wall costs 20 a decision, a touch 3."""
     # Fa1 (+20 within Dw1 facing away), Fa2 (+6 at S1 within Db1), Fa3 (-50 within Dw2),
-    # Fa4 (-15 moving away), over 15, as the fitness pays them step by step; the ball's
-    # behaviours end the episode on a touch (-3) and on losing the ball. A decision at a
-    # wall costs 20: more than the band costs on any way out, so a crash never looks cheaper.
-    if touched_ball(before, after) or lost(after):
+    # Fa4 (-15 moving away), over 15, as the fitness pays them step by step; losing the ball
+    # ends the episode (-3). A decision at a wall costs 20: more than the band costs on any
+    # way out, so a crash never looks cheaper. A touch costs 3 and the episode goes on, as
+    # it does at a wall: a GNP looping on shadow_ball must get off a ball it pushes (ended
+    # there, training never learnt to, and a run pushed the ball into a corner).
+    if lost(after):
         return -3.0, True
     if wall_gap(after) < CONTACT_GAP:
-        return -20.0, False  # the episode goes on: it learns to get off the wall
+        return -20.0, False
+    if ball_gap(after) < CONTACT_GAP:
+        return -3.0, False
     facing_away = abs(after.angle_from_wall) > math.pi / 2
     bonus = 20.0 * (after.distance_to_wall < OUT_OF_BAND and facing_away) / 15.0
     reward = _algorithm_1_terms(before, after,
@@ -284,18 +288,27 @@ def hold_start(world, seed):
 
 SHADOW_BALL_CLEARANCE = 0.06  # m: shadow_ball's balls start this far from every wall or more
 SHADOW_ROBOT_CLEARANCE = 0.07  # m: ... and its robot (a corner just off the wall)
+SHADOW_PRESSED = 0.3  # the share of shadow_ball's episodes that start against a wall
+SHADOW_TOUCHING = 0.2  # ... and against the ball
 
 
 def shadow_start(world, seed):
     """
-    Place a still ball anywhere on the real field, the robot near it as hold_start does.
+    Place a still ball anywhere on the real field, the robot near it or pressed to a wall.
 
-    The ball at least 6 cm from every wall (two starts in five within 25 cm of one), the
-    robot 7.8 to 50 cm from it at any bearing and heading, its centre 7 cm or more from the
-    walls (drawn again until it is).
+    The ball at least 6 cm from every wall (two starts in five within 25 cm of one). In
+    SHADOW_PRESSED of the episodes the robot stands against a wall (its square 2 to 20 mm
+    off it) at any heading, the ball 7.8 to 50 cm away; in the others it is 7.8 to 50 cm
+    from the ball at any bearing and heading, its centre 7 cm or more from the walls (drawn
+    again until it is).
     """
     rng = np.random.default_rng(seed)
     hl, hw = world.half_length, world.half_width
+    draw = rng.random()
+    if draw < SHADOW_PRESSED:
+        return _pressed_start(world, rng, seed)
+    if draw < SHADOW_PRESSED + SHADOW_TOUCHING:
+        return _touching_start(world, rng, seed)
     while True:
         ball_x = rng.uniform(SHADOW_BALL_CLEARANCE - hl, hl - SHADOW_BALL_CLEARANCE)
         ball_y = rng.uniform(SHADOW_BALL_CLEARANCE - hw, hw - SHADOW_BALL_CLEARANCE)
@@ -304,6 +317,45 @@ def shadow_start(world, seed):
         x, y = ball_x + distance * math.cos(around), ball_y + distance * math.sin(around)
         if abs(x) <= hl - SHADOW_ROBOT_CLEARANCE and abs(y) <= hw - SHADOW_ROBOT_CLEARANCE:
             return world.reset(seed=seed, robot=Pose(x, y, rng.uniform(-math.pi, math.pi)),
+                               ball=Pose(ball_x, ball_y))
+
+
+def _pressed_start(world, rng, seed):
+    # The robot against a wall, anywhere along it, the ball near it: where a GNP that loops
+    # on shadow_ball ended up stuck (a ball pushed off or beside it, the robot facing the
+    # wall), and where shadow_ball's other starts never put it.
+    hl, hw = world.half_length, world.half_width
+    wall = int(rng.integers(4))
+    heading = rng.uniform(-math.pi, math.pi)
+    reach = HALF_ROBOT * (abs(math.cos(heading)) + abs(math.sin(heading)))
+    off = reach + rng.uniform(0.002, 0.02)
+    along = rng.uniform(-1.0, 1.0)
+    x, y = ((along * (hl - off), hw - off), (hl - off, along * (hw - off)),
+            (along * (hl - off), off - hw), (off - hl, along * (hw - off)))[wall]
+    while True:
+        distance, around = rng.uniform(0.078, 0.5), rng.uniform(-math.pi, math.pi)
+        ball_x, ball_y = x + distance * math.cos(around), y + distance * math.sin(around)
+        if (abs(ball_x) <= hl - SHADOW_BALL_CLEARANCE
+                and abs(ball_y) <= hw - SHADOW_BALL_CLEARANCE):
+            return world.reset(seed=seed, robot=Pose(x, y, heading),
+                               ball=Pose(ball_x, ball_y))
+
+
+def _touching_start(world, rng, seed):
+    # The robot's front against the ball, anywhere, the ball up against a wall or not: the
+    # push a GNP looping on shadow_ball must leave off.
+    hl, hw = world.half_length, world.half_width
+    while True:
+        ball_x = rng.uniform(BALL_RADIUS + 0.002 - hl, hl - BALL_RADIUS - 0.002)
+        ball_y = rng.uniform(BALL_RADIUS + 0.002 - hw, hw - BALL_RADIUS - 0.002)
+        around, facing = rng.uniform(-math.pi, math.pi), rng.uniform(-0.5, 0.5)
+        # The ball `facing` (rad) off the robot's axis, its front face 1 to 5 mm from it.
+        distance = (HALF_ROBOT + BALL_RADIUS + rng.uniform(0.001, 0.005)) / math.cos(facing)
+        x, y = ball_x + distance * math.cos(around), ball_y + distance * math.sin(around)
+        heading = around + math.pi + facing
+        reach = HALF_ROBOT * (abs(math.cos(heading)) + abs(math.sin(heading))) + 0.002
+        if abs(x) <= hl - reach and abs(y) <= hw - reach:
+            return world.reset(seed=seed, robot=Pose(x, y, heading),
                                ball=Pose(ball_x, ball_y))
 
 
