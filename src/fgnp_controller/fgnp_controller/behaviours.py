@@ -46,6 +46,7 @@ SI units (m, rad, m/s, rad/s).
 """
 
 from dataclasses import dataclass
+import itertools
 import math
 
 from fgnp_sim.observation import observe, WALL_DIRECTIONS
@@ -288,27 +289,37 @@ def hold_start(world, seed):
 
 SHADOW_BALL_CLEARANCE = 0.06  # m: shadow_ball's balls start this far from every wall or more
 SHADOW_ROBOT_CLEARANCE = 0.07  # m: ... and its robot (a corner just off the wall)
-SHADOW_PRESSED = 0.3  # the share of shadow_ball's episodes that start against a wall
-SHADOW_TOUCHING = 0.2  # ... and against the ball
+# shadow_ball's kinds of start and their shares of its training episodes.
+SHADOW_STARTS = {'pressed': 0.3, 'touching': 0.2, 'beside': 0.5}
 
 
 def shadow_start(world, seed):
     """
-    Place a still ball anywhere on the real field, the robot near it or pressed to a wall.
+    Place a still ball anywhere on the real field, the robot beside it or pressed to a wall.
 
-    The ball at least 6 cm from every wall (two starts in five within 25 cm of one). In
-    SHADOW_PRESSED of the episodes the robot stands against a wall (its square 2 to 20 mm
-    off it) at any heading, the ball 7.8 to 50 cm away; in the others it is 7.8 to 50 cm
-    from the ball at any bearing and heading, its centre 7 cm or more from the walls (drawn
-    again until it is).
+    The ball at least 6 cm from every wall, apart from the starts against the ball. Half the
+    episodes start beside the ball (`SHADOW_STARTS`), 3 in 10 pressed against a wall, 2 in
+    10 against the ball.
     """
     rng = np.random.default_rng(seed)
-    hl, hw = world.half_length, world.half_width
     draw = rng.random()
-    if draw < SHADOW_PRESSED:
-        return _pressed_start(world, rng, seed)
-    if draw < SHADOW_PRESSED + SHADOW_TOUCHING:
-        return _touching_start(world, rng, seed)
+    for bound, place in zip(_SHADOW_BOUNDS, _SHADOW_PLACES):
+        if draw < bound:
+            break
+    return place(world, rng, seed)
+
+
+def shadow_start_of(kind):
+    """Return a start function (World, seed) -> State of one of `SHADOW_STARTS`' kinds."""
+    place = _SHADOW_PLACES[tuple(SHADOW_STARTS).index(kind)]
+    return lambda world, seed: place(world, np.random.default_rng(seed), seed)
+
+
+def _beside_start(world, rng, seed):
+    # The ball at least 6 cm from every wall (two starts in five within 25 cm of one), the
+    # robot 7.8 to 50 cm from it at any bearing and heading, its centre 7 cm or more from
+    # the walls (drawn again until it is).
+    hl, hw = world.half_length, world.half_width
     while True:
         ball_x = rng.uniform(SHADOW_BALL_CLEARANCE - hl, hl - SHADOW_BALL_CLEARANCE)
         ball_y = rng.uniform(SHADOW_BALL_CLEARANCE - hw, hw - SHADOW_BALL_CLEARANCE)
@@ -357,6 +368,10 @@ def _touching_start(world, rng, seed):
         if abs(x) <= hl - reach and abs(y) <= hw - reach:
             return world.reset(seed=seed, robot=Pose(x, y, heading),
                                ball=Pose(ball_x, ball_y))
+
+
+_SHADOW_BOUNDS = tuple(itertools.accumulate(SHADOW_STARTS.values()))
+_SHADOW_PLACES = (_pressed_start, _touching_start, _beside_start)
 
 
 def _beside_wall(world, rng, wall, distance):
