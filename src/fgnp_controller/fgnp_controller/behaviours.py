@@ -303,15 +303,17 @@ def shadow_start(world, seed):
     """
     rng = np.random.default_rng(seed)
     draw = rng.random()
-    for bound, place in zip(_SHADOW_BOUNDS, _SHADOW_PLACES):
+    for bound, kind in zip(itertools.accumulate(SHADOW_STARTS.values()), SHADOW_STARTS):
         if draw < bound:
             break
-    return place(world, rng, seed)
+    return _SHADOW_PLACES[kind](world, rng, seed)
 
 
 def shadow_start_of(kind):
     """Return a start function (World, seed) -> State of one of `SHADOW_STARTS`' kinds."""
-    place = _SHADOW_PLACES[tuple(SHADOW_STARTS).index(kind)]
+    if kind not in SHADOW_STARTS:
+        raise ValueError(f'no shadow_ball start of kind {kind!r}: one of {sorted(SHADOW_STARTS)}')
+    place = _SHADOW_PLACES[kind]
     return lambda world, seed: place(world, np.random.default_rng(seed), seed)
 
 
@@ -370,8 +372,8 @@ def _touching_start(world, rng, seed):
                                ball=Pose(ball_x, ball_y))
 
 
-_SHADOW_BOUNDS = tuple(itertools.accumulate(SHADOW_STARTS.values()))
-_SHADOW_PLACES = (_pressed_start, _touching_start, _beside_start)
+_SHADOW_PLACES = {'pressed': _pressed_start, 'touching': _touching_start,
+                  'beside': _beside_start}
 
 
 def _beside_wall(world, rng, wall, distance):

@@ -129,6 +129,27 @@ def test_shadow_ball_keeps_beside_the_ball_and_off_the_walls_on_the_real_field()
     assert _algorithm_1_per_step(after) > _algorithm_1_per_step(blind) + 3.0
 
 
+def test_shadow_balls_starts_are_of_their_kind():
+    from fgnp_sim.world import World
+    behaviour = behaviours.SHADOW_BALL
+    world = World(behaviour.world)
+    for seed in range(30):
+        pressed = behaviours.observation_of(
+            world, behaviours.shadow_start_of('pressed')(world, seed))
+        assert 0.002 - 1e-9 <= behaviours.wall_gap(pressed) <= 0.02 + 1e-9
+        assert 0.078 - 1e-9 <= pressed.distance_to_ball <= 0.5 + 1e-9
+        touching = behaviours.observation_of(
+            world, behaviours.shadow_start_of('touching')(world, seed))
+        assert 0.0 < behaviours.ball_gap(touching) <= 0.005 + 1e-9
+        assert abs(touching.angle_to_ball) <= 0.5 + 1e-9  # in front of it
+        beside = behaviours.observation_of(
+            world, behaviours.shadow_start_of('beside')(world, seed))
+        # Its centre 7 cm or more from the walls: a corner 1.7 cm at least.
+        assert behaviours.wall_gap(beside) > 0.016 and beside.distance_to_ball >= 0.078 - 1e-9
+    with pytest.raises(ValueError, match='no shadow_ball start'):
+        behaviours.shadow_start_of('anywhere')
+
+
 def test_shadow_balls_recipe_is_what_its_shipped_model_records_and_it_is_seeded():
     behaviour = behaviours.SHADOW_BALL
     shipped = genome.installed_model(behaviour.default_model)
