@@ -54,7 +54,11 @@ SCHEMA = {
             'tournament_size': dict(_INT, minimum=1, maximum=1000, default=5),
             # true: no wall contact on the generation's episodes ranks first, then the
             # fitness (the pick's order); false: the fitness alone (Algorithm 2).
-            'contacts_first': {'type': 'boolean', 'default': False}}},
+            'contacts_first': {'type': 'boolean', 'default': False},
+            # The fitness that ranks is the mean over the generation's episodes less this many
+            # standard deviations of them (0: the mean, Algorithm 2): a controller that does
+            # well on one episode and fails on the next ranks below a steady one.
+            'spread_penalty': dict(_NUM, minimum=0, maximum=100, default=0.0)}},
         'mutation_probability': dict(_NUM, minimum=0, maximum=1, default=0.1),
         'crossover_probability': dict(_NUM, minimum=0, maximum=1, default=0.5),
         # Absent: no hill climbing (a 0 in top or budget, or in both every and stagnation).
@@ -278,10 +282,11 @@ def validate(config, source='config'):
     if error is not None:
         raise ConfigError(f'{source}: {path_text(error.absolute_path)}: '
                           f'{schema_message(error)}')
-    if config.get('optimizer') == 'cmaes' and \
-            config.get('selection', {}).get('contacts_first'):
-        raise ConfigError(f'{source}: selection.contacts_first: CMA-ES ranks by the fitness '
-                          'alone; it needs Algorithm 2 (optimizer gnp)')
+    if config.get('optimizer') == 'cmaes':
+        for key in ('contacts_first', 'spread_penalty'):
+            if config.get('selection', {}).get(key):
+                raise ConfigError(f'{source}: selection.{key}: CMA-ES ranks by the fitness '
+                                  'alone; it needs Algorithm 2 (optimizer gnp)')
     low, high = config.get('genome', {}).get('time_range', [1, 1])
     if low > high:
         raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')

@@ -113,6 +113,8 @@ class EpisodeScore(NamedTuple):
     near_share: float  # share of steps 1..N within Db1 (10 cm) of the ball
     wall_share: float = 0.0  # share of steps 1..N within Dw2 (15 cm) of a wall
     speed_share: float = 0.0  # share of steps 1..N at the speed level the distance asks for
+    # The population standard deviation of the episodes' fitnesses (one episode: 0).
+    fitness_spread: float = 0.0
 
 
 def state_matrix(states):
@@ -164,9 +166,11 @@ def mean_score(scores):
     """Average episode scores of one individual: fitness, each term and the metrics."""
     count = len(scores)
     breakdown = {t: math.fsum(s.breakdown[t] for s in scores) / count for t in BREAKDOWN_TERMS}
-    return EpisodeScore(math.fsum(s.fitness for s in scores) / count, breakdown,
+    fitness = math.fsum(s.fitness for s in scores) / count
+    spread = math.sqrt(math.fsum((s.fitness - fitness) ** 2 for s in scores) / count)
+    return EpisodeScore(fitness, breakdown,
                         sum(s.wall_contacts for s in scores),
                         math.fsum(s.mean_distance for s in scores) / count,
                         math.fsum(s.near_share for s in scores) / count,
                         math.fsum(s.wall_share for s in scores) / count,
-                        math.fsum(s.speed_share for s in scores) / count)
+                        math.fsum(s.speed_share for s in scores) / count, spread)

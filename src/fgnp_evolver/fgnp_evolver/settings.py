@@ -61,12 +61,17 @@ class Selection:
 
     tournament_size: int = _default('selection', 'tournament_size')
     contacts_first: bool = _default('selection', 'contacts_first')  # the pick's order
+    # Standard deviations of the episodes' fitnesses taken off their mean.
+    spread_penalty: float = _default('selection', 'spread_penalty')
 
     def key(self, score):
         """Return what ranks a scored individual (an EpisodeScore): larger is better."""
+        fitness = score.fitness
+        if self.spread_penalty:
+            fitness -= self.spread_penalty * score.fitness_spread
         if self.contacts_first:
-            return (score.wall_contacts == 0, score.fitness)
-        return score.fitness
+            return (score.wall_contacts == 0, fitness)
+        return fitness
 
 
 @dataclass(frozen=True)

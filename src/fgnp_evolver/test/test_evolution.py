@@ -195,17 +195,18 @@ def test_the_pick_puts_an_elite_that_touched_a_wall_after_one_that_did_not():
     assert pick_key(finalists[2]) < pick_key(finalists[1])
 
 
+def connections_into_node_1(genome):
+    return sum(target == 1 for node in genome['nodes']
+               for target in node.get('branches', [node.get('next')]))
+
+
 class ConnectionCountEvaluator:
     # A made-up score per genome: the fitness is the number of connections into node 1, and
     # two or more touch a wall, so the fitter individuals are the ones that touched.
     def evaluate(self, genomes_played, episodes, settings):
         from fgnp_evolver.fitness import EpisodeScore
-        scores = []
-        for genome in genomes_played:
-            count = sum(target == 1 for node in genome['nodes']
-                        for target in node.get('branches', [node.get('next')]))
-            scores.append(EpisodeScore(float(count), {}, int(count >= 2), 0.1, 0.5))
-        return scores
+        counts = [connections_into_node_1(genome) for genome in genomes_played]
+        return [EpisodeScore(float(count), {}, int(count >= 2), 0.1, 0.5) for count in counts]
 
 
 @pytest.mark.parametrize('contacts_first', [False, True])
@@ -225,10 +226,33 @@ def test_contacts_first_ranks_every_contact_free_individual_above_one_that_touch
     assert state.population[0] == state.elites[0]['genome']
 
 
-def test_cmaes_refuses_contacts_first():
-    with pytest.raises(ConfigError, match='selection.contacts_first'):
-        validate(merge(load_config(), {'optimizer': 'cmaes',
-                                       'selection': {'contacts_first': True}}))
+class SpreadEvaluator:
+    # A made-up score per genome: the fitness is the number of connections into node 1 and
+    # the spread over the episodes 1.5 times it, so the fitter an individual the less steady.
+    def evaluate(self, genomes_played, episodes, settings):
+        from fgnp_evolver.fitness import EpisodeScore
+        counts = [connections_into_node_1(genome) for genome in genomes_played]
+        return [EpisodeScore(float(count), {}, 0, 0.1, 0.5, fitness_spread=1.5 * count)
+                for count in counts]
+
+
+@pytest.mark.parametrize('penalty', [0.0, 1.0])
+def test_spread_penalty_ranks_a_steady_individual_above_a_fitter_unsteady_one(penalty):
+    # One generation of random genomes in the order; the mean less one spread reverses it.
+    config = small_config(generations=1, population=20, test={'elites': 20},
+                          selection={'spread_penalty': penalty})
+    state = evolve(config, SpreadEvaluator())
+    fitness = [e['fitness'] for e in state.elites]
+    assert len(set(fitness)) > 1  # the made-up scores differ, so the two orders differ
+    expected = sorted(fitness, reverse=not penalty)
+    assert fitness == expected
+    assert state.population[0] == state.elites[0]['genome']
+
+
+@pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0)])
+def test_cmaes_refuses_the_selection_orders(key, value):
+    with pytest.raises(ConfigError, match=f'selection.{key}'):
+        validate(merge(load_config(), {'optimizer': 'cmaes', 'selection': {key: value}}))
 
 
 @pytest.mark.parametrize('change, words', [

@@ -141,6 +141,10 @@ def test_mean_score_averages_fitness_and_terms():
     assert mean.fitness == pytest.approx((first.fitness + second.fitness) / 2)
     assert mean.breakdown['final_distance'] == pytest.approx(
         (first.breakdown['final_distance'] + second.breakdown['final_distance']) / 2)
+    # The spread is the population standard deviation: half the gap of two episodes.
+    assert first.fitness != second.fitness
+    assert mean.fitness_spread == pytest.approx(abs(first.fitness - second.fitness) / 2)
+    assert mean_score([first]).fitness_spread == 0.0
 
 
 def test_thresholds_come_from_the_config():
