@@ -30,6 +30,9 @@ arms:
   gnp_learned:               # (f) (a)'s nodes plus pre-trained Fuzzy-RL behaviours and two
     kind: evolve             # judgements, no hand-written behaviour node
     config: evolve_learned.yaml
+  gnp_learned_steady:        # (g) (f) less shadow_ball, ranked by the mean less half the
+    kind: evolve             # episodes' standard deviation
+    config: evolve_learned_steady.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
