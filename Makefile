@@ -6,7 +6,7 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build evolve evolve-paper evolve-learned models sensitivity experiment test docs fuzz \
+.PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -35,6 +35,12 @@ evolve-paper: build
 evolve-learned: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
 		--config src/fgnp_evolver/config/evolve_learned.yaml $(ARGS)
+
+# Arm (g): the learned node set less shadow_ball, ranked by the mean less half the episodes'
+# standard deviation (config/evolve_learned_steady.yaml).
+evolve-learned-steady: build
+	@$(ENV) && ros2 run fgnp_evolver evolve \
+		--config src/fgnp_evolver/config/evolve_learned_steady.yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
 # (shadow_ball last: its training starts from hold_ball's model).
