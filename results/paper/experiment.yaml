@@ -29,6 +29,9 @@ arms:
   gnp_learned:
     kind: evolve
     config: evolve_learned.yaml
+  gnp_learned_steady:
+    kind: evolve
+    config: evolve_learned_steady.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
