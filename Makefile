@@ -43,9 +43,10 @@ evolve-learned-steady: build
 		--config src/fgnp_evolver/config/evolve_learned_steady.yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
-# (shadow_ball last: its training starts from hold_ball's model).
+# (shadow_ball and approach_field last: they start from hold_ball's and approach_ball's).
 models: build
-	@$(ENV) && for behaviour in pursuit approach_ball hold_ball escape_wall shadow_ball; do \
+	@$(ENV) && for behaviour in pursuit approach_ball hold_ball escape_wall shadow_ball \
+			approach_field; do \
 		ros2 run fgnp_controller train_behaviour --behaviour $$behaviour --seed 0 \
 			-o src/fgnp_controller/models/$${behaviour}_default.json || exit 1; done
 

@@ -33,10 +33,14 @@ shadow_ball     hold_ball's two,       speed, turn rate     Algorithm 1's terms 
                 angle_from_wall                             7 cm, -20 at a wall (it goes
                 (mirrored by side)                          on); ends -3 on touching or
                                                             losing the ball
+approach_field  approach_ball's two,   speed (S1 back to    approach_ball's, -20 a decision
+                shadow_ball's two of   S4), turn rate       at a wall (it goes on)
+                the wall               (mirrored by side)
 ==============  =====================  ===================  ==============================
 
 hold_ball, approach_ball and escape_wall are trained on an open field or from poses near one
-wall; shadow_ball on the real field, starting from hold_ball's model (`Training.warm_start`).
+wall; shadow_ball and approach_field on the real field, starting from hold_ball's and
+approach_ball's models (`Training.warm_start`).
 After training, each rule of the four keeps its `KEPT_CANDIDATES` best actions, the ones
 exploring in test mode may try (`Training.candidates`).
 
@@ -147,6 +151,12 @@ def shadow_features(o):
             side(o.angle_to_ball) * o.angle_from_wall)
 
 
+def field_approach_features(o):
+    """Return approach_field's inputs: approach_ball's two and shadow_ball's two of the wall."""
+    return (abs(o.angle_to_ball), o.distance_to_ball, o.distance_to_wall,
+            side(o.angle_to_ball) * o.angle_from_wall)
+
+
 def wall_features(o):
     """Return escape_wall's inputs: |angle from the nearest wall| (rad), distance to it (m)."""
     return (abs(o.angle_from_wall), o.distance_to_wall)
@@ -219,6 +229,23 @@ def hold_reward(before, after, change):
     reward = _algorithm_1_terms(before, after,
                                 after.distance_to_ball < NEAR and change.speed == S1)
     return reward - (after.distance_to_ball < TOO_NEAR), False
+
+
+def field_approach_reward(before, after, change):
+    """approach_ball's reward on the real field: a decision at a wall costs 20 (it goes on)."""
+    # A touch of the ball ends the episode (-3) as in approach_ball; a wall does not: the
+    # node must learn to back off a wall it faces (a square robot flush with a wall cannot
+    # turn on the spot), and 20 is more than the band costs on any way out, so a crash never
+    # looks cheaper than the band.
+    if touched_ball(before, after):
+        return -3.0, True
+    if wall_gap(after) < CONTACT_GAP:
+        return -20.0, False
+    reward = _algorithm_1_terms(before, after,
+                                change.speed == speed_level(after.distance_to_ball))
+    if arrived(after):
+        return reward + (2.0 if change.speed == S1 else 0.0), True
+    return reward, False
 
 
 def shadow_reward(before, after, change):
@@ -374,6 +401,83 @@ def _touching_start(world, rng, seed):
 
 _SHADOW_PLACES = {'pressed': _pressed_start, 'touching': _touching_start,
                   'beside': _beside_start}
+
+
+# approach_field's kinds of start and their shares of its training episodes.
+FIELD_APPROACH_STARTS = {'anywhere': 0.4, 'ball_by_wall': 0.3, 'facing_wall': 0.3}
+
+
+def field_approach_start(world, seed):
+    """
+    Place robot and ball on the real field: 4 in 10 anywhere, 3 by a wall each way.
+
+    'anywhere' by the world's own rule; 'ball_by_wall': the ball within 25 cm of a wall, the
+    robot 13 to 60 cm from it; 'facing_wall': the robot 2 mm to 10 cm off a wall, facing it
+    within 70 degrees, the ball 13 to 80 cm away (`FIELD_APPROACH_STARTS`).
+    """
+    rng = np.random.default_rng(seed)
+    draw = rng.random()
+    for bound, kind in zip(itertools.accumulate(FIELD_APPROACH_STARTS.values()),
+                           FIELD_APPROACH_STARTS):
+        if draw < bound:
+            break
+    return _FIELD_APPROACH_PLACES[kind](world, rng, seed)
+
+
+def field_approach_start_of(kind):
+    """Return a start function (World, seed) -> State of one of approach_field's kinds."""
+    if kind not in FIELD_APPROACH_STARTS:
+        raise ValueError(f'no approach_field start of kind {kind!r}: one of '
+                         f'{sorted(FIELD_APPROACH_STARTS)}')
+    place = _FIELD_APPROACH_PLACES[kind]
+    return lambda world, seed: place(world, np.random.default_rng(seed), seed)
+
+
+def _inside(world, x, y, reach):
+    # Whether a body reaching `reach` (m) from (x, y) is inside the field.
+    return abs(x) <= world.half_length - reach and abs(y) <= world.half_width - reach
+
+
+def _robot_near(world, rng, seed, ball_x, ball_y, nearest, farthest):
+    # The robot `nearest` to `farthest` (m) from a placed ball, any bearing and heading,
+    # inside the field with 2 mm to spare (drawn again until it is).
+    while True:
+        distance, around = rng.uniform(nearest, farthest), rng.uniform(-math.pi, math.pi)
+        heading = rng.uniform(-math.pi, math.pi)
+        x, y = ball_x + distance * math.cos(around), ball_y + distance * math.sin(around)
+        reach = HALF_ROBOT * (abs(math.cos(heading)) + abs(math.sin(heading))) + 0.002
+        if _inside(world, x, y, reach):
+            return world.reset(seed=seed, robot=Pose(x, y, heading), ball=Pose(ball_x, ball_y))
+
+
+def _ball_by_wall_start(world, rng, seed):
+    wall = int(rng.integers(4))
+    along = rng.uniform(-1.0, 1.0)
+    off = rng.uniform(BALL_RADIUS + 0.002, 0.25)
+    hl, hw = world.half_length - off, world.half_width - off
+    ball_x, ball_y = ((along * hl, hw), (hl, along * hw), (along * hl, -hw),
+                      (-hl, along * hw))[wall]
+    return _robot_near(world, rng, seed, ball_x, ball_y, 0.13, 0.6)
+
+
+def _facing_wall_start(world, rng, seed):
+    wall = int(rng.integers(4))
+    heading = WALL_DIRECTIONS[wall] + rng.uniform(-1.2, 1.2)
+    reach = HALF_ROBOT * (abs(math.cos(heading)) + abs(math.sin(heading)))
+    off = reach + rng.uniform(0.002, 0.10)
+    along = rng.uniform(-1.0, 1.0)
+    hl, hw = world.half_length - off, world.half_width - off
+    x, y = ((along * hl, hw), (hl, along * hw), (along * hl, -hw), (-hl, along * hw))[wall]
+    while True:
+        distance, around = rng.uniform(0.13, 0.8), rng.uniform(-math.pi, math.pi)
+        ball_x, ball_y = x + distance * math.cos(around), y + distance * math.sin(around)
+        if _inside(world, ball_x, ball_y, BALL_RADIUS + 0.002):
+            return world.reset(seed=seed, robot=Pose(x, y, heading), ball=Pose(ball_x, ball_y))
+
+
+_FIELD_APPROACH_PLACES = {'anywhere': lambda world, rng, seed: world.reset(seed=seed),
+                          'ball_by_wall': _ball_by_wall_start,
+                          'facing_wall': _facing_wall_start}
 
 
 def _beside_wall(world, rng, wall, distance):
@@ -540,8 +644,25 @@ SHADOW_BALL = Behaviour(
                       warm_start='hold_ball_default', candidates=KEPT_CANDIDATES,
                       ends_at_contact=False))
 
+_REVERSE = tuple((-S1, t) for t in (0.0, 8.0, -8.0))  # backing off, straight or turning
+
+APPROACH_FIELD = Behaviour(
+    name='approach_field',
+    summary='approach the ball anywhere on the field: brake beside it, back off a wall it faces',
+    inputs=APPROACH_BALL.inputs + (('distance_to_wall', (0.05, 0.10, 0.15, 0.25)),
+                                   ('side_angle_from_wall', _deg(-180, -90, 0, 90, 180))),
+    outputs=(SPEED, TURN_RATE),
+    actions=APPROACH_BALL.actions + _REVERSE,
+    features=field_approach_features, command=ball_side_command, reward=field_approach_reward,
+    done=arrived,
+    start=field_approach_start, world=WorldConfig(),
+    training=Training(episodes=100000, steps=300, hold=3, epsilon_start=0.3, epsilon_end=0.01,
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
+                      warm_start='approach_ball_default', candidates=KEPT_CANDIDATES,
+                      ends_at_contact=False))
+
 BEHAVIOURS = {b.name: b for b in (PURSUIT, APPROACH_BALL, HOLD_BALL, ESCAPE_WALL,
-                                  SHADOW_BALL)}
+                                  SHADOW_BALL, APPROACH_FIELD)}
 
 
 def observation_of(world, state):

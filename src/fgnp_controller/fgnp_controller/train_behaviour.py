@@ -136,12 +136,13 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
     mean |angle to the ball| over the second half of the steps played (rad); shares of
     episodes that arrived within ARRIVED at S1 untouched, touched the ball, touched a wall,
     escaped (facing away, OUT_OF_BAND out, within ESCAPE_STEPS); shares of the `steps` of
-    every episode within NEAR of the ball, with a growing distance, within WALL_BAND of a wall.
+    every episode within NEAR of the ball, with a growing distance, within WALL_BAND of a wall,
+    touching a wall (`at_wall`).
     """
     from fgnp_sim.world import World
     world = World(behaviour.world)
     counts = dict.fromkeys(('arrived', 'touched', 'contact', 'escaped', 'near', 'grew',
-                            'band'), 0)
+                            'band', 'at_wall'), 0)
     angles = []
     for seed in seeds:
         observation = observation_of(world, behaviour.start(world, seed))
@@ -155,6 +156,7 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
             played.append(abs(after.angle_to_ball))
             touched = touched or touched_ball(observation, after)
             contact = contact or state.wall_contact
+            counts['at_wall'] += state.wall_contact
             counts['near'] += after.distance_to_ball < NEAR
             counts['grew'] += after.distance_to_ball - observation.distance_to_ball > GREW
             counts['band'] += after.distance_to_wall < WALL_BAND
@@ -174,6 +176,7 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
     result.update(near=counts['near'] / (episodes * steps),
                   grew=counts['grew'] / (episodes * steps),
                   band=counts['band'] / (episodes * steps),
+                  at_wall=counts['at_wall'] / (episodes * steps),
                   mean_abs_angle=float(np.mean(angles)))
     return result
 
@@ -185,6 +188,7 @@ REPORTED = {
     'hold_ball': ('near', 'grew', 'touched'),
     'escape_wall': ('escaped', 'contact'),
     'shadow_ball': ('near', 'grew', 'band', 'touched', 'contact'),
+    'approach_field': ('arrived', 'touched', 'contact', 'at_wall'),
 }
 HELD_OUT_SEEDS = range(10**6, 10**6 + 20)
 

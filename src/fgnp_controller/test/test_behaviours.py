@@ -1,10 +1,10 @@
 """
 The learned behaviours: their recipes give the shipped models, which learnt their behaviour.
 
-Each trained afresh by its recipe is the shipped model (shadow_ball's, about 12 minutes, by
-`make models`; here its recipe is checked to be what the shipped model records, and its
-training to be seeded), and does its behaviour measurably better than untrained, against a
-bar stated per node.
+Each trained afresh by its recipe is the shipped model (shadow_ball's, about 12 minutes, and
+approach_field's, about 8, by `make models`; here their recipes are checked to be what the
+shipped models record, and their training to be seeded), and does its behaviour measurably
+better than untrained, against a bar stated per node.
 
 The bars are on 20 (pursuit: 10) held-out episodes of the behaviour's own start distribution,
 greedy, a decision every control step as in a GNP (`train_behaviour.figures`).
@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 NAMES = ('pursuit', 'approach_ball', 'hold_ball', 'escape_wall')
+WARM_STARTED = ('shadow_ball', 'approach_field')  # trained from another's model, at length
 
 
 @pytest.fixture(scope='module')
@@ -91,7 +92,7 @@ def test_escape_wall_turns_away_and_leaves_the_band(trained):
 
 
 def test_the_ball_and_wall_behaviours_explore_only_among_their_best_actions():
-    for name in NAMES[1:] + ('shadow_ball',):
+    for name in NAMES[1:] + WARM_STARTED:
         model = genome.installed_model(behaviours.BEHAVIOURS[name].default_model)
         kept = behaviours.KEPT_CANDIDATES
         trained_rules = [k for k, row in enumerate(model.q) if np.any(row)]
@@ -150,8 +151,50 @@ def test_shadow_balls_starts_are_of_their_kind():
         behaviours.shadow_start_of('anywhere')
 
 
-def test_shadow_balls_recipe_is_what_its_shipped_model_records_and_it_is_seeded():
-    behaviour = behaviours.SHADOW_BALL
+@pytest.mark.parametrize('kind', ['mix', 'facing_wall'])
+def test_approach_field_arrives_and_keeps_off_the_walls_approach_ball_drives_into(kind):
+    behaviour = behaviours.APPROACH_FIELD
+    if kind != 'mix':
+        behaviour = dataclasses.replace(behaviour, start=behaviours.field_approach_start_of(kind))
+    blind = train_behaviour.warm_model(  # approach_ball's policy: walls unseen, no reverse
+        behaviour, genome.installed_model(behaviour.training.warm_start))
+    before = figures(behaviour, untrained_model(behaviour), HELD_OUT_SEEDS)
+    unseen = figures(behaviour, blind, HELD_OUT_SEEDS)
+    after = figures(behaviour, genome.installed_model(behaviour.default_model), HELD_OUT_SEEDS)
+    # From its own starts (4 in 10 anywhere, 3 with the ball by a wall, 3 facing a wall 2 mm
+    # to 10 cm off it), and from the last kind alone. Bar: it arrives at least as often as
+    # approach_ball's policy, never touches the ball, touches a wall in under half as many
+    # episodes and on under a tenth of the steps. Measured: arrived 100 % and 90 % (blind 95
+    # and 85 %, untrained 5 %); a wall touched in 5 and 15 % of the episodes (blind 30 and
+    # 45 %), on 0.03 and 0.4 % of the steps (blind 5.5 and 16.5 %, untrained 79 and 92 %).
+    assert before['arrived'] <= 0.1 and after['arrived'] >= unseen['arrived']
+    assert after['touched'] == 0.0
+    assert after['contact'] < 0.5 * unseen['contact'] and after['contact'] < before['contact']
+    assert after['at_wall'] < 0.1 * unseen['at_wall']
+
+
+def test_approach_fields_starts_are_of_their_kind():
+    from fgnp_sim.world import World
+    world = World(behaviours.APPROACH_FIELD.world)
+    for seed in range(30):
+        by_wall = behaviours.observation_of(
+            world, behaviours.field_approach_start_of('ball_by_wall')(world, seed))
+        x, y = behaviours.ball_position(by_wall)
+        ball_to_wall = min(world.half_length - abs(x), world.half_width - abs(y))
+        assert behaviours.BALL_RADIUS < ball_to_wall <= 0.25 + 1e-9
+        assert 0.13 - 1e-9 <= by_wall.distance_to_ball <= 0.6 + 1e-9
+        facing = behaviours.observation_of(
+            world, behaviours.field_approach_start_of('facing_wall')(world, seed))
+        assert 0.002 - 1e-9 <= behaviours.wall_gap(facing) <= 0.10 + 1e-9
+        assert abs(facing.angle_from_wall) <= 1.2 + 1e-9
+        assert 0.13 - 1e-9 <= facing.distance_to_ball <= 0.8 + 1e-9
+    with pytest.raises(ValueError, match='no approach_field start'):
+        behaviours.field_approach_start_of('anywhere else')
+
+
+@pytest.mark.parametrize('name', WARM_STARTED)
+def test_a_warm_started_recipe_is_what_its_shipped_model_records_and_it_is_seeded(name):
+    behaviour = behaviours.BEHAVIOURS[name]
     shipped = genome.installed_model(behaviour.default_model)
     recipe = dataclasses.asdict(behaviour.training)
     assert {k: shipped.training[k] for k in recipe} == {**recipe, 'speeds': []}
@@ -175,7 +218,7 @@ def test_a_warm_start_holds_for_every_set_of_the_inputs_it_lacks():
         train_behaviour.warm_model(behaviour, genome.installed_model('escape_wall_default'))
 
 
-@pytest.mark.parametrize('name', NAMES[1:] + ('shadow_ball',))
+@pytest.mark.parametrize('name', NAMES[1:] + WARM_STARTED)
 def test_a_learned_node_learns_online_from_its_own_reward_in_test_mode(name):
     from fgnp_controller.interpreter import Program
     from fgnp_controller.episode import run_episode
@@ -206,10 +249,13 @@ def test_every_reward_reads_contact_from_the_observations():
     change = behaviours.CommandChange(speed=0.5, steering=0.0)
     assert behaviours.escape_reward(clear, touching, change) == (-20.0, True)
     assert behaviours.escape_reward(clear, clear, change)[1] is False
+    # approach_field goes on at a wall, to learn to back off it.
+    assert behaviours.field_approach_reward(clear, touching, change) == (-20.0, False)
     # The ball 0.5 mm from the robot's front face.
     ball = observe(0.0, 0.0, 0.0, 0.0375 + behaviours.BALL_RADIUS + 0.0005, 0.0, 0.75, 0.65)
     assert behaviours.ball_gap(ball) == pytest.approx(0.0005)
     assert behaviours.hold_reward(ball, ball, change) == (-3.0, True)
+    assert behaviours.field_approach_reward(ball, ball, change) == (-3.0, True)
 
 
 def test_a_model_that_does_not_fit_its_node_type_is_refused():

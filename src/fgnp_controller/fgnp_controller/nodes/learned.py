@@ -87,5 +87,12 @@ class ShadowBall(LearnedBehaviour):
     behaviour = behaviours.SHADOW_BALL
 
 
+class ApproachField(LearnedBehaviour):
+    """Approach the ball anywhere on the field, walls seen; back off a wall it faces."""
+
+    type_name = 'approach_field'
+    behaviour = behaviours.APPROACH_FIELD
+
+
 PAPER_TYPES = (FuzzyRL,)
-TYPES = (FuzzyRL, ApproachBall, HoldBall, EscapeWall, ShadowBall)
+TYPES = (FuzzyRL, ApproachBall, HoldBall, EscapeWall, ShadowBall, ApproachField)

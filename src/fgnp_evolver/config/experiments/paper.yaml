@@ -33,6 +33,9 @@ arms:
   gnp_learned_steady:        # (g) (f) less shadow_ball, ranked by the mean less half the
     kind: evolve             # episodes' standard deviation
     config: evolve_learned_steady.yaml
+  gnp_learned_field:         # (h) (g) with approach_field, which sees the walls, for
+    kind: evolve             # approach_ball
+    config: evolve_learned_field.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
