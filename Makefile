@@ -6,7 +6,8 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady models sensitivity experiment test docs fuzz \
+.PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
+	evolve-learned-field models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -41,6 +42,12 @@ evolve-learned: build
 evolve-learned-steady: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
 		--config src/fgnp_evolver/config/evolve_learned_steady.yaml $(ARGS)
+
+# Arm (h): arm (g) with approach_field, an approach that sees the walls and can back off
+# (config/evolve_learned_field.yaml).
+evolve-learned-field: build
+	@$(ENV) && ros2 run fgnp_evolver evolve \
+		--config src/fgnp_evolver/config/evolve_learned_field.yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
 # (shadow_ball and approach_field last: they start from hold_ball's and approach_ball's).

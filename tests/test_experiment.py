@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 
-EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned')
+EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
+            'gnp_learned_field')
 
 
 def tiny_config():
@@ -136,6 +137,17 @@ def test_the_learned_arm_evolves_the_paper_nodes_with_the_learned_ones(results):
         assert 'orbit' not in {node['type'] for node in best['nodes']}
         # The arm's own fuzzy sets of the ball distance (config/evolve_learned.yaml).
         assert best['judgement_sets']['ball_distance'][0]['points'] == [0.30, 0.30, 0.31]
+
+
+def test_the_field_arm_approaches_with_the_node_that_sees_the_walls(results):
+    where, _ = results
+    for seed in (0, 1):
+        best = genomes.load(
+            where / 'results' / 'gnp_learned_field' / f'seed_{seed}' / 'best.json')
+        types = {node['type'] for node in best['nodes']}
+        assert {'approach_field', 'hold_ball', 'escape_wall', 'ball_distance',
+                'wall_distance'} <= types
+        assert not types & {'approach_ball', 'shadow_ball', 'orbit'}
 
 
 def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):

@@ -33,3 +33,6 @@ arms:
   gnp_learned:
     kind: evolve
     config: evolve_learned.yaml
+  gnp_learned_field:
+    kind: evolve
+    config: evolve_learned_field.yaml
