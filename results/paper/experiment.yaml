@@ -32,6 +32,9 @@ arms:
   gnp_learned_steady:
     kind: evolve
     config: evolve_learned_steady.yaml
+  gnp_learned_field:
+    kind: evolve
+    config: evolve_learned_field.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
