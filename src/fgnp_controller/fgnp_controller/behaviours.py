@@ -141,18 +141,14 @@ def ball_features(o):
 
 def shadow_features(o):
     """
-    Return shadow_ball's inputs: hold_ball's two, the nearest wall's distance (m) and angle.
+    Return shadow_ball's and approach_field's inputs: the ball's two, the nearest wall's two.
+
+    The ball's: |angle to it| (rad) and distance (m); the wall's: its distance (m) and angle.
 
     The wall's angle is `angle_from_wall` mirrored by the ball's side (rad, positive: the
     robot heads to the wall's left with the ball on its left, or the mirror image), so that
     an orbit towards a wall and one away from it are told apart, learnt once for both sides.
     """
-    return (abs(o.angle_to_ball), o.distance_to_ball, o.distance_to_wall,
-            side(o.angle_to_ball) * o.angle_from_wall)
-
-
-def field_approach_features(o):
-    """Return approach_field's inputs: approach_ball's two and shadow_ball's two of the wall."""
     return (abs(o.angle_to_ball), o.distance_to_ball, o.distance_to_wall,
             side(o.angle_to_ball) * o.angle_from_wall)
 
@@ -575,6 +571,8 @@ KEPT_CANDIDATES = 3
 SPEED = FuzzyOutput('speed', 'strongest')  # m/s: one of the levels, never between them
 TURN_RATE = FuzzyOutput('turn_rate', 'mean')  # rad/s
 _SPINS = ((0.0, 8.0), (0.0, 20.0))  # turns on the spot, rad/s
+# The nearest wall's angle mirrored by the ball's side (`shadow_features`), 5 sets (rad).
+SIDE_ANGLE_FROM_WALL = ('side_angle_from_wall', _deg(-180, -90, 0, 90, 180))
 
 PURSUIT = Behaviour(
     name='pursuit', summary="the paper's ball pursuit: steer to face the ball",
@@ -633,7 +631,7 @@ SHADOW_BALL = Behaviour(
     name='shadow_ball',
     summary='keep beside the ball anywhere on the field: circle it, turn back or wait by a wall',
     inputs=HOLD_BALL.inputs + (('distance_to_wall', (0.05, 0.10, 0.15, 0.20, 0.30)),
-                               ('side_angle_from_wall', _deg(-180, -90, 0, 90, 180))),
+                               SIDE_ANGLE_FROM_WALL),
     outputs=(SPEED, TURN_RATE),
     actions=HOLD_BALL.actions,
     features=shadow_features, command=ball_side_command, reward=shadow_reward,
@@ -650,10 +648,10 @@ APPROACH_FIELD = Behaviour(
     name='approach_field',
     summary='approach the ball anywhere on the field: brake beside it, back off a wall it faces',
     inputs=APPROACH_BALL.inputs + (('distance_to_wall', (0.05, 0.10, 0.15, 0.25)),
-                                   ('side_angle_from_wall', _deg(-180, -90, 0, 90, 180))),
+                                   SIDE_ANGLE_FROM_WALL),
     outputs=(SPEED, TURN_RATE),
     actions=APPROACH_BALL.actions + _REVERSE,
-    features=field_approach_features, command=ball_side_command, reward=field_approach_reward,
+    features=shadow_features, command=ball_side_command, reward=field_approach_reward,
     done=arrived,
     start=field_approach_start, world=WorldConfig(),
     training=Training(episodes=100000, steps=300, hold=3, epsilon_start=0.3, epsilon_end=0.01,
