@@ -33,16 +33,16 @@ shadow_ball     hold_ball's two,       speed, turn rate     Algorithm 1's terms 
                 angle_from_wall                             7 cm, -20 at a wall (it goes
                 (mirrored by side)                          on); ends -3 on touching or
                                                             losing the ball
-approach_field  approach_ball's two,   speed (S1 back to    approach_ball's, -20 a decision
-                shadow_ball's two of   S4), turn rate       at a wall (it goes on)
+approach_field  approach_ball's two,   speed (-S1, 0,       approach_ball's, -20 a decision
+                shadow_ball's two of   S1..S4), turn rate   at a wall (it goes on)
                 the wall               (mirrored by side)
 ==============  =====================  ===================  ==============================
 
 hold_ball, approach_ball and escape_wall are trained on an open field or from poses near one
 wall; shadow_ball and approach_field on the real field, starting from hold_ball's and
 approach_ball's models (`Training.warm_start`).
-After training, each rule of the four keeps its `KEPT_CANDIDATES` best actions, the ones
-exploring in test mode may try (`Training.candidates`).
+After training, each rule of the five but the pursuit keeps its `KEPT_CANDIDATES` best
+actions, the ones exploring in test mode may try (`Training.candidates`).
 
 "Mirrored by side": the features use the magnitude of the angle and the turn is signed by its
 side, so the ball (or wall) on the left and on the right are one case learnt once. ROS-free;
