@@ -446,13 +446,16 @@ def _robot_near(world, rng, seed, ball_x, ball_y, nearest, farthest):
             return world.reset(seed=seed, robot=Pose(x, y, heading), ball=Pose(ball_x, ball_y))
 
 
+def _off_wall(world, wall, along, off):
+    # The point `off` (m) from wall N, E, S or W, `along` (-1 to 1) of the way along it.
+    hl, hw = world.half_length - off, world.half_width - off
+    return ((along * hl, hw), (hl, along * hw), (along * hl, -hw), (-hl, along * hw))[wall]
+
+
 def _ball_by_wall_start(world, rng, seed):
     wall = int(rng.integers(4))
     along = rng.uniform(-1.0, 1.0)
-    off = rng.uniform(BALL_RADIUS + 0.002, 0.25)
-    hl, hw = world.half_length - off, world.half_width - off
-    ball_x, ball_y = ((along * hl, hw), (hl, along * hw), (along * hl, -hw),
-                      (-hl, along * hw))[wall]
+    ball_x, ball_y = _off_wall(world, wall, along, rng.uniform(BALL_RADIUS + 0.002, 0.25))
     return _robot_near(world, rng, seed, ball_x, ball_y, 0.13, 0.6)
 
 
@@ -461,9 +464,7 @@ def _facing_wall_start(world, rng, seed):
     heading = WALL_DIRECTIONS[wall] + rng.uniform(-1.2, 1.2)
     reach = HALF_ROBOT * (abs(math.cos(heading)) + abs(math.sin(heading)))
     off = reach + rng.uniform(0.002, 0.10)
-    along = rng.uniform(-1.0, 1.0)
-    hl, hw = world.half_length - off, world.half_width - off
-    x, y = ((along * hl, hw), (hl, along * hw), (along * hl, -hw), (-hl, along * hw))[wall]
+    x, y = _off_wall(world, wall, rng.uniform(-1.0, 1.0), off)
     while True:
         distance, around = rng.uniform(0.13, 0.8), rng.uniform(-math.pi, math.pi)
         ball_x, ball_y = x + distance * math.cos(around), y + distance * math.sin(around)
