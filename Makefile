@@ -7,7 +7,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
-	evolve-learned-field models sensitivity experiment test docs fuzz \
+	evolve-learned-field evolve-learned-judged models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -48,6 +48,12 @@ evolve-learned-steady: build
 evolve-learned-field: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
 		--config src/fgnp_evolver/config/evolve_learned_field.yaml $(ARGS)
+
+# Arm (i): arm (h) with twice its judgements of distance and half the paper's instances
+# (config/evolve_learned_judged.yaml).
+evolve-learned-judged: build
+	@$(ENV) && ros2 run fgnp_evolver evolve \
+		--config src/fgnp_evolver/config/evolve_learned_judged.yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
 # (shadow_ball and approach_field last: they start from hold_ball's and approach_ball's).

@@ -14,7 +14,7 @@ import pytest
 
 
 EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
-            'gnp_learned_field')
+            'gnp_learned_field', 'gnp_learned_judged')
 
 
 def tiny_config():
@@ -148,6 +148,24 @@ def test_the_field_arm_approaches_with_the_node_that_sees_the_walls(results):
         assert {'approach_field', 'hold_ball', 'escape_wall', 'ball_distance',
                 'wall_distance'} <= types
         assert not types & {'approach_ball', 'shadow_ball', 'orbit'}
+
+
+def test_the_judged_arm_has_its_own_instances_of_each_type(results):
+    import collections
+    import yaml
+    from ament_index_python.packages import get_package_share_directory
+    where, _ = results
+    config = os.path.join(get_package_share_directory('fgnp_evolver'), 'config',
+                          'evolve_learned_judged.yaml')
+    with open(config) as stream:
+        wanted = yaml.safe_load(stream)['genome']['instances']
+    assert wanted['wall_distance'] == 8 and wanted['fuzzy_rl'] == 2
+    for seed in (0, 1):
+        best = genomes.load(
+            where / 'results' / 'gnp_learned_judged' / f'seed_{seed}' / 'best.json')
+        counts = collections.Counter(node['type'] for node in best['nodes'])
+        assert counts.pop('start') == 1
+        assert dict(counts) == wanted
 
 
 def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):

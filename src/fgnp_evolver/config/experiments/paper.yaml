@@ -36,6 +36,9 @@ arms:
   gnp_learned_field:         # (h) (g) with approach_field, which sees the walls, for
     kind: evolve             # approach_ball
     config: evolve_learned_field.yaml
+  gnp_learned_judged:        # (i) (h) with twice its judgements of distance and half the
+    kind: evolve             # paper's instances
+    config: evolve_learned_judged.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)

@@ -36,3 +36,6 @@ arms:
   gnp_learned_field:
     kind: evolve
     config: evolve_learned_field.yaml
+  gnp_learned_judged:
+    kind: evolve
+    config: evolve_learned_judged.yaml
