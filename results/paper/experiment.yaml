@@ -35,6 +35,9 @@ arms:
   gnp_learned_field:
     kind: evolve
     config: evolve_learned_field.yaml
+  gnp_learned_judged:
+    kind: evolve
+    config: evolve_learned_judged.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
