@@ -7,7 +7,8 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
-	evolve-learned-field evolve-learned-judged models sensitivity experiment test docs fuzz \
+	evolve-learned-field evolve-learned-judged evolve-learned-resampled \
+	models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -54,6 +55,12 @@ evolve-learned-field: build
 evolve-learned-judged: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
 		--config src/fgnp_evolver/config/evolve_learned_judged.yaml $(ARGS)
+
+# Arm (j): arm (i) with its top 10 played on 10 more episodes every generation
+# (config/evolve_learned_resampled.yaml).
+evolve-learned-resampled: build
+	@$(ENV) && ros2 run fgnp_evolver evolve \
+		--config src/fgnp_evolver/config/evolve_learned_resampled.yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
 # (shadow_ball and approach_field last: they start from hold_ball's and approach_ball's).

@@ -14,7 +14,7 @@ import pytest
 
 
 EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
-            'gnp_learned_field', 'gnp_learned_judged')
+            'gnp_learned_field', 'gnp_learned_judged', 'gnp_learned_resampled')
 
 
 def tiny_config():
@@ -166,6 +166,19 @@ def test_the_judged_arm_has_its_own_instances_of_each_type(results):
         counts = collections.Counter(node['type'] for node in best['nodes'])
         assert counts.pop('start') == 1
         assert dict(counts) == wanted
+
+
+def test_the_resampled_arm_plays_its_top_on_more_episodes_every_generation(results):
+    import csv
+    where, _ = results
+    # Arm (i)'s node set and seed, so the same first population; the tiny population of 8 is
+    # all within the top 10, each on 10 more episodes a generation.
+    rows = {}
+    for arm in ('gnp_learned_judged', 'gnp_learned_resampled'):
+        with open(where / 'results' / arm / 'seed_0' / 'history.csv') as stream:
+            rows[arm] = [int(row['evaluations']) for row in csv.DictReader(stream)]
+    more = [b - a for a, b in zip(rows['gnp_learned_judged'], rows['gnp_learned_resampled'])]
+    assert more == [80 * (g + 1) for g in range(3)]
 
 
 def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):

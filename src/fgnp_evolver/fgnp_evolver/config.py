@@ -58,7 +58,13 @@ SCHEMA = {
             # The fitness that ranks is the mean over the generation's episodes less this many
             # standard deviations of them (0: the mean, Algorithm 2): a controller that does
             # well on one episode and fails on the next ranks below a steady one.
-            'spread_penalty': dict(_NUM, minimum=0, maximum=100, default=0.0)}},
+            'spread_penalty': dict(_NUM, minimum=0, maximum=100, default=0.0),
+            # The top `resample_top` by that order play `resample_episodes` more episodes
+            # (new every generation) before the order is made again on all their episodes,
+            # so a failure in a few episodes in a hundred shows where breeding draws from
+            # (0: none, Algorithm 2).
+            'resample_top': dict(_INT, minimum=0, maximum=100000, default=0),
+            'resample_episodes': dict(_INT, minimum=0, maximum=100000, default=0)}},
         'mutation_probability': dict(_NUM, minimum=0, maximum=1, default=0.1),
         'crossover_probability': dict(_NUM, minimum=0, maximum=1, default=0.5),
         # Absent: no hill climbing (a 0 in top or budget, or in both every and stagnation).
@@ -283,10 +289,14 @@ def validate(config, source='config'):
         raise ConfigError(f'{source}: {path_text(error.absolute_path)}: '
                           f'{schema_message(error)}')
     if config.get('optimizer') == 'cmaes':
-        for key in ('contacts_first', 'spread_penalty'):
+        for key in ('contacts_first', 'spread_penalty', 'resample_top'):
             if config.get('selection', {}).get(key):
                 raise ConfigError(f'{source}: selection.{key}: CMA-ES ranks by the fitness '
                                   'alone; it needs Algorithm 2 (optimizer gnp)')
+    selection = config.get('selection', {})
+    if bool(selection.get('resample_top')) != bool(selection.get('resample_episodes')):
+        raise ConfigError(f'{source}: selection.resample_top and resample_episodes: both are '
+                          'above 0 (resampling) or neither is')
     low, high = config.get('genome', {}).get('time_range', [1, 1])
     if low > high:
         raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')

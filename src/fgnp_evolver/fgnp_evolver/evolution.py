@@ -2,9 +2,15 @@
 The evolution loop (Algorithm 2) over an explicit state, with side effects in reporters.
 
 A generation g: play every individual on the generation's common episodes, hill-climb the top
-elites every `every` generations and on stagnation, score the top `validation.top` on the
+elites every `every` generations and on stagnation, play the top `selection.resample_top` on
+more episodes and rank again on all of theirs (if set), score the top `validation.top` on the
 fixed validation episodes, record, breed generation g + 1 (elites, mutants, crossover
 children), write the checkpoint.
+
+Why resample: a program that locks up against a wall in 2 to 5 episodes in 100 (a loop of
+nodes that leave the command as it is) is seen in one evaluation of 3 episodes in 7 to 17, so
+the top that breeding draws from is full of them; on 13 episodes a generation it is seen in
+one in 4 to 2.
 
 `best.json` is picked on validation episodes, not by the best single training score: with
 few training episodes per individual, the best training score of 10,000 individuals is mostly
@@ -27,7 +33,9 @@ import time
 import numpy as np
 
 from . import ga
-from .evaluation import episodes_for, TEST_STREAM, TRAIN_STREAM, VALIDATION_STREAM
+from .evaluation import (episodes_for, RESAMPLE_STREAM, TEST_STREAM, TRAIN_STREAM,
+                         VALIDATION_STREAM)
+from .fitness import pooled_score
 from .optimizer import optimizer_class
 from .settings import Validation
 
@@ -174,6 +182,24 @@ def picked_in_another_mode(settings, state):
                 expected_pick_mode(settings) not in (None, state.pick_mode or 'training'))
 
 
+def resample(settings, generation, population, scores, order, evaluator, training):
+    """
+    Play the top `resample_top` of `order` on `resample_episodes` more episodes.
+
+    Their scores pool the generation's episodes and these (`pooled_score`); the others keep
+    theirs. Returns (scores, evaluations used).
+    """
+    selection = settings.selection
+    top = order[:selection.resample_top]
+    episodes = episodes_for(settings.seed, RESAMPLE_STREAM, generation,
+                            selection.resample_episodes, settings.steps)
+    more = evaluator.evaluate([population[i] for i in top], episodes, training)
+    scores = list(scores)
+    for i, score in zip(top, more):
+        scores[i] = pooled_score(scores[i], settings.episodes, score, len(episodes))
+    return scores, len(top) * len(episodes)
+
+
 def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
     """Run (or continue) an evolution of RunSettings to its generations; the final state."""
     state = state or initial_state(settings)
@@ -209,6 +235,12 @@ def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
         # The selection's order: the fitness, or no wall contact first (selection.contacts_first)
         ranked = [settings.selection.key(s) for s in scores]
         order = ga.ranking(ranked)
+        if settings.selection.resample_top:
+            scores, used = resample(settings, g, population, scores, order, evaluator,
+                                    training)
+            state.evaluations += used
+            ranked = [settings.selection.key(s) for s in scores]
+            order = ga.ranking(ranked)
         top = scores[order[0]]
         if validation:
             # The top by training fitness, scored on the validation episodes; the first of

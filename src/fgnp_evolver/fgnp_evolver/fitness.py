@@ -174,3 +174,26 @@ def mean_score(scores):
                         math.fsum(s.near_share for s in scores) / count,
                         math.fsum(s.wall_share for s in scores) / count,
                         math.fsum(s.speed_share for s in scores) / count, spread)
+
+
+def pooled_score(first, first_count, second, second_count):
+    """
+    Pool two mean scores of one individual over `first_count` and `second_count` episodes.
+
+    The same as `mean_score` of all their episodes: means weighted by the counts, wall
+    contacts summed, the spread the standard deviation of the pooled episodes.
+    """
+    count = first_count + second_count
+    parts = ((first, first_count), (second, second_count))
+
+    def pooled(value):
+        return math.fsum(value(s) * n for s, n in parts) / count
+
+    fitness = pooled(lambda s: s.fitness)
+    spread = math.sqrt(pooled(lambda s: s.fitness_spread ** 2 + (s.fitness - fitness) ** 2))
+    breakdown = {t: pooled(lambda s: s.breakdown[t]) for t in BREAKDOWN_TERMS
+                 if t in first.breakdown and t in second.breakdown}
+    return EpisodeScore(fitness, breakdown, first.wall_contacts + second.wall_contacts,
+                        pooled(lambda s: s.mean_distance), pooled(lambda s: s.near_share),
+                        pooled(lambda s: s.wall_share), pooled(lambda s: s.speed_share),
+                        spread)

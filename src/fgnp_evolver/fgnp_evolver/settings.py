@@ -63,6 +63,9 @@ class Selection:
     contacts_first: bool = _default('selection', 'contacts_first')  # the pick's order
     # Standard deviations of the episodes' fitnesses taken off their mean.
     spread_penalty: float = _default('selection', 'spread_penalty')
+    # The top that play more episodes every generation, and how many (0: none).
+    resample_top: int = _default('selection', 'resample_top')
+    resample_episodes: int = _default('selection', 'resample_episodes')
 
     def key(self, score):
         """Return what ranks a scored individual (an EpisodeScore): larger is better."""

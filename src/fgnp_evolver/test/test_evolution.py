@@ -54,8 +54,9 @@ def test_the_same_seed_gives_an_identical_history(tmp_path):
         (tmp_path / 'a' / 'history.csv').read_text()
 
 
-def test_a_resumed_run_ends_with_the_same_best(tmp_path):
-    config = small_config()
+@pytest.mark.parametrize('selection', [{}, {'resample_top': 3, 'resample_episodes': 2}])
+def test_a_resumed_run_ends_with_the_same_best(tmp_path, selection):
+    config = small_config(selection=selection)
     whole = run(tmp_path / 'whole', config)
     run(tmp_path / 'part', config, generations=2)
     saved_config, state = load_checkpoint(tmp_path / 'part')
@@ -249,7 +250,51 @@ def test_spread_penalty_ranks_a_steady_individual_above_a_fitter_unsteady_one(pe
     assert state.population[0] == state.elites[0]['genome']
 
 
-@pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0)])
+class ResampleEvaluator:
+    # The fitness is the number of connections into node 1 on the generation's episodes; on
+    # the resample episodes every individual played there fails (fitness -10 times it, a wall
+    # contact), so the resampled top falls below all the others.
+    def __init__(self, resample_seeds):
+        self.resample_seeds = resample_seeds
+        self.calls = []
+
+    def evaluate(self, genomes_played, episodes, settings):
+        from fgnp_evolver.fitness import EpisodeScore
+        resampled = {e.world_seed for e in episodes} <= self.resample_seeds
+        self.calls.append((len(genomes_played), len(episodes), resampled))
+        counts = [connections_into_node_1(genome) for genome in genomes_played]
+        # A mean score: wall-contact steps summed over the episodes (one in each here).
+        return [EpisodeScore(-10.0 * count, {}, len(episodes), 0.1, 0.5) if resampled else
+                EpisodeScore(float(count), {}, 0, 0.1, 0.5) for count in counts]
+
+
+def test_resampling_ranks_the_top_again_on_all_their_episodes():
+    from fgnp_evolver.evaluation import episodes_for, RESAMPLE_STREAM
+    changes = {'generations': 1, 'population': 20, 'test': {'elites': 20}}
+    plain = evolve(small_config(**changes), ResampleEvaluator(set()))
+    config = small_config(selection={'resample_top': 5, 'resample_episodes': 4}, **changes)
+    seeds = {e.world_seed for e in episodes_for(11, RESAMPLE_STREAM, 0, 4, 60)}
+    evaluator = ResampleEvaluator(seeds)
+    resampled = evolve(config, evaluator)
+    # The top 5 played the 4 more episodes of their stream, once (then validation and the
+    # pick); then the rest ranks first.
+    assert evaluator.calls[:2] == [(20, 2, False), (5, 4, True)]
+    assert not any(extra for _, _, extra in evaluator.calls[2:])
+    assert resampled.evaluations == plain.evaluations + 5 * 4
+    genomes_of = [[e['genome'] for e in state.elites] for state in (plain, resampled)]
+    assert genomes_of[1][:15] == genomes_of[0][5:]
+    tails = (genomes_of[1][15:], genomes_of[0][:5])
+    last = [sorted(json.dumps(g) for g in genomes) for genomes in tails]
+    assert last[0] == last[1]
+    # Their pooled scores: 2 episodes at the count, 4 failed at -10 times it, 4 contacts.
+    first = plain.elites[0]
+    pooled = next(e for e in resampled.elites if e['genome'] == first['genome'])
+    assert pooled['fitness'] == pytest.approx((2 - 40) * first['fitness'] / 6)
+    assert pooled['wall_contacts'] == 4 and first['fitness'] > 0
+
+
+@pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0),
+                                        ('resample_top', 3)])
 def test_cmaes_refuses_the_selection_orders(key, value):
     with pytest.raises(ConfigError, match=f'selection.{key}'):
         validate(merge(load_config(), {'optimizer': 'cmaes', 'selection': {key: value}}))
@@ -261,6 +306,8 @@ def test_cmaes_refuses_the_selection_orders(key, value):
     ({'fitness': {'adjustments': [1, 2]}}, 'adjustments'),
     ({'genome': {'time_range': [5, 1]}}, 'time_range'),
     ({'backend': 'gpu'}, 'backend'),
+    ({'selection': {'resample_top': 3}}, 'resample_top and resample_episodes'),
+    ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),
     ({'fitness': {'adjustments': [20, 6, 50, 15, float('inf'), 10]}},
      'fitness.adjustments.4: every number'),

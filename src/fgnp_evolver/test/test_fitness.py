@@ -2,7 +2,7 @@
 
 import math
 
-from fgnp_evolver.fitness import FitnessConfig, mean_score, score_episode
+from fgnp_evolver.fitness import FitnessConfig, mean_score, pooled_score, score_episode
 from fgnp_sim.world import STATE_FIELDS
 import pytest
 
@@ -145,6 +145,20 @@ def test_mean_score_averages_fitness_and_terms():
     assert first.fitness != second.fitness
     assert mean.fitness_spread == pytest.approx(abs(first.fitness - second.fitness) / 2)
     assert mean_score([first]).fitness_spread == 0.0
+
+
+def test_pooled_scores_are_the_mean_score_of_all_their_episodes():
+    # Five hand-made episodes of different distances, one with a wall contact, in two parts.
+    episodes = [score([state(ball=(x, 0.0), contact=x == 0.3)] * 3)
+                for x in (0.6, 0.2, 0.3, 0.45, 0.12)]
+    pooled = pooled_score(mean_score(episodes[:2]), 2, mean_score(episodes[2:]), 3)
+    whole = mean_score(episodes)
+    assert len({e.fitness for e in episodes}) == 5 and whole.wall_contacts == 2
+    assert pooled.wall_contacts == whole.wall_contacts
+    for name in ('fitness', 'fitness_spread', 'mean_distance', 'near_share', 'wall_share',
+                 'speed_share'):
+        assert getattr(pooled, name) == pytest.approx(getattr(whole, name)), name
+    assert pooled.breakdown == pytest.approx(whole.breakdown)
 
 
 def test_thresholds_come_from_the_config():

@@ -39,6 +39,9 @@ arms:
   gnp_learned_judged:        # (i) (h) with twice its judgements of distance and half the
     kind: evolve             # paper's instances
     config: evolve_learned_judged.yaml
+  gnp_learned_resampled:     # (j) (i) with its top 10 played on 10 more episodes every
+    kind: evolve             # generation, and 10 finalists for the pick
+    config: evolve_learned_resampled.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)

@@ -39,3 +39,6 @@ arms:
   gnp_learned_judged:
     kind: evolve
     config: evolve_learned_judged.yaml
+  gnp_learned_resampled:
+    kind: evolve
+    config: evolve_learned_resampled.yaml

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..fitness import FitnessConfig, mean_score, score_episode
 
-TRAIN_STREAM, TEST_STREAM, GA_STREAM, VALIDATION_STREAM = 1, 2, 3, 4
+TRAIN_STREAM, TEST_STREAM, GA_STREAM, VALIDATION_STREAM, RESAMPLE_STREAM = 1, 2, 3, 4, 5
 
 
 class Episode(NamedTuple):
@@ -35,8 +35,8 @@ def episodes_for(run_seed, stream, index, count, steps):
 
     Seeds come from SeedSequence(run_seed, spawn_key=(stream, index)): the training episodes of
     generation g are (TRAIN_STREAM, g), the validation episodes that pick `best.json`
-    (VALIDATION_STREAM, 0), the held-out test episodes (TEST_STREAM, 0), so no two of them
-    share a seed sequence.
+    (VALIDATION_STREAM, 0), the held-out test episodes (TEST_STREAM, 0), the more episodes the
+    top of generation g plays (RESAMPLE_STREAM, g), so no two of them share a seed sequence.
     """
     words = np.random.SeedSequence(run_seed, spawn_key=(stream, index)).generate_state(
         2 * count, dtype=np.uint64).tolist()
