@@ -7,7 +7,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
-	evolve-learned-field evolve-learned-judged evolve-learned-resampled \
+	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
@@ -61,6 +61,12 @@ evolve-learned-judged: build
 evolve-learned-resampled: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
 		--config src/fgnp_evolver/config/evolve_learned_resampled.yaml $(ARGS)
+
+# Arm (k): arm (j) with genome.idle: stop, a step in which no node gives a command stops the
+# robot (config/evolve_learned_stop.yaml).
+evolve-learned-stop: build
+	@$(ENV) && ros2 run fgnp_evolver evolve \
+		--config src/fgnp_evolver/config/evolve_learned_stop.yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
 # (shadow_ball and approach_field last: they start from hold_ball's and approach_ball's).

@@ -14,7 +14,8 @@ import pytest
 
 
 EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
-            'gnp_learned_field', 'gnp_learned_judged', 'gnp_learned_resampled')
+            'gnp_learned_field', 'gnp_learned_judged', 'gnp_learned_resampled',
+            'gnp_learned_stop')
 
 
 def tiny_config():
@@ -179,6 +180,15 @@ def test_the_resampled_arm_plays_its_top_on_more_episodes_every_generation(resul
             rows[arm] = [int(row['evaluations']) for row in csv.DictReader(stream)]
     more = [b - a for a, b in zip(rows['gnp_learned_judged'], rows['gnp_learned_resampled'])]
     assert more == [80 * (g + 1) for g in range(3)]
+
+
+def test_the_stopping_arm_writes_its_idle_setting_into_best_json(results):
+    where, _ = results
+    # Its genomes stop the robot on a step no node commands; arm (j)'s keep the command.
+    for arm, idle in (('gnp_learned_resampled', None), ('gnp_learned_stop', 'stop')):
+        for seed in (0, 1):
+            best = genomes.load(where / 'results' / arm / f'seed_{seed}' / 'best.json')
+            assert best.get('idle') == idle
 
 
 def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):

@@ -13,6 +13,8 @@ judgement_sets      fuzzy sets per judgement type, e.g. `ball_angle`: five trian
 speed_levels        S1..S4 (m/s); the initial level is S1
 speed_thresholds    Db1..Db3 (m) of the speed rule
 steering_gain       1/s: turn rate (rad/s) = steering angle (rad) x gain
+idle                optional: a step in which no node gives a command keeps the last one
+                    (`keep`, the default) or stops the robot for that step (`stop`)
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
 behaviour_models    optional: learned node type -> installed model name or embedded model;
                     a type not named uses its shipped model `<type>_default`
@@ -62,6 +64,8 @@ DEFAULT_JUDGEMENT_SETS = {'ball_angle': [
     {'name': name, 'points': [deg_to_rad(p) for p in points]}
     for name, points in BALL_ANGLE_SETS]}
 DEFAULT_STEERING_GAIN = 10.0  # 1/s
+# What a step in which no node gives a command does (the genome's `idle`).
+KEEP_COMMAND, STOP = 'keep', 'stop'
 
 
 class GenomeError(ValueError):
@@ -351,14 +355,22 @@ def _node_class_or_none(kind):
 
 def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
                  speed_thresholds=PAPER_SPEED_THRESHOLDS, judgement_sets=None,
-                 steering_gain=DEFAULT_STEERING_GAIN):
-    """Return a genome with the paper's settings and no nodes yet (not valid until filled)."""
-    return {
+                 steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND):
+    """
+    Return a genome with the paper's settings and no nodes yet (not valid until filled).
+
+    `idle` is written only when it is not the default, so genomes of the paper's reading
+    stay as they were.
+    """
+    document = {
         'format': FORMAT, 'version': VERSION, 'nodes': [],
         'judgement_sets': copy.deepcopy(judgement_sets or DEFAULT_JUDGEMENT_SETS),
         'speed_levels': list(speed_levels), 'speed_thresholds': list(speed_thresholds),
         'steering_gain': steering_gain, 'fuzzy_rl': {'model': model},
     }
+    if idle != KEEP_COMMAND:
+        document['idle'] = idle
+    return document
 
 
 def random_genome(instances, rng, time_range=(1, 5), **settings):

@@ -13,19 +13,25 @@ Per control step (spec section 3):
    steering x steering_gain (rad/s), clamped to the turn-rate limit.
 
 A chain of judgement nodes longer than the number of nodes (a judgement-only cycle) ends the
-step with the previous command; `guard_events` counts these. The trace holds the id of the
-node active at each step (for a guard event, the judgement node where the chain stopped), and
-`visits` counts how often each node was entered.
+step with the previous command; `guard_events` counts these. With the genome's `idle` set to
+`stop`, such a step, and a step whose processing node changes nothing (the paper's avoid
+nodes away from their wall), stops the robot instead (0 m/s, 0 rad/s): a command lasts only
+while a node gives it, so a loop of nodes that decide nothing cannot drive the robot into a
+wall for the rest of the episode. The speed level and steering are kept for the next node.
+
+The trace holds the id of the node active at each step (for a guard event, the judgement node
+where the chain stopped), and `visits` counts how often each node was entered.
 """
 
 import numpy as np
 
 from . import nodes as node_types
-from .genome import PURSUIT_TYPE, resolve_models
+from .genome import KEEP_COMMAND, PURSUIT_TYPE, resolve_models, STOP
 
 START_KIND, JUDGEMENT_KIND, PROCESSING_KIND = range(3)
 SAMPLE, MAX = 'sample', 'max'
 _UNIFORM_BATCH = 256
+_STANDSTILL = (0.0, 0.0)  # m/s, rad/s
 
 
 class Program:
@@ -48,6 +54,7 @@ class Program:
         self.learn_online = bool(learn)
         self.max_angular_speed = float(max_angular_speed)
         self.steering_gain = float(genome['steering_gain'])
+        self.stop_when_idle = genome.get('idle', KEEP_COMMAND) == STOP
         self.record_trace = record_trace
         models = resolve_models(genome)
         if model is not None:
@@ -128,12 +135,14 @@ class Program:
                 visits[node] += 1
                 hops += 1
                 if hops > self.guard_limit:
-                    # A judgement-only cycle: keep the previous command this step.
+                    # A judgement-only cycle: keep the previous command this step, or stop.
                     self.guard_events += 1
                     self.current = node
                     self.active = node
                     if self.record_trace:
                         self.trace.append(self.ids[node])
+                    if self.stop_when_idle:
+                        self.command = _STANDSTILL
                     return self.command
                 node = branches[node][impls[node].choose(observation, self._uniform,
                                                          self.sample)]
@@ -154,6 +163,9 @@ class Program:
         self.active = node
         if self.record_trace:
             self.trace.append(self.ids[node])
+        if self.stop_when_idle and change.speed is None and change.steering is None:
+            self.command = _STANDSTILL
+            return self.command
         limit = self.max_angular_speed
         angular = min(max(self.steering * self.steering_gain, -limit), limit)
         self.command = (self.speed, angular)

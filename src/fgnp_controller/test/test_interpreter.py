@@ -126,6 +126,41 @@ def test_the_guard_ends_a_judgement_only_cycle_with_the_previous_command():
     assert program.trace[0] == 1 and set(program.trace[1:]) <= {2, 3}
 
 
+@pytest.mark.parametrize('idle', ['keep', 'stop'])
+def test_a_step_no_node_commands_keeps_the_command_or_stops_the_robot(idle):
+    # speed (S2 at 15 cm), turn_left, then avoid_east far from its wall (no change), then a
+    # judgement-only cycle; the program's speed and steering outlive the stops.
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'speed', 'time': 1, 'next': 2},
+        {'id': 2, 'type': 'turn_left', 'time': 1, 'next': 3},
+        {'id': 3, 'type': 'avoid_east', 'time': 2, 'next': 4},
+        {'id': 4, 'type': 'ball_angle', 'branches': [1, 1, 5, 1, 1]},
+        {'id': 5, 'type': 'nearest_wall', 'branches': [4, 4, 4, 4]},
+    ], steering_gain=1.0, idle=idle))
+    assert ('idle' in program.genome) == (idle == 'stop')  # the default is not written
+    program.reset(0)
+    near = observation(distance=0.15)
+    moving = program.step(near), program.step(near)
+    assert moving == ((1.0, 0.0), (1.0, pytest.approx(math.pi / 4)))
+    avoiding = [program.step(near) for _ in range(2)]
+    cycling = [program.step(near) for _ in range(3)]  # ahead: 4 -> 5 -> 4 ... guard
+    assert program.guard_events == 3
+    idle_command = moving[1] if idle == 'keep' else (0.0, 0.0)
+    assert avoiding + cycling == [idle_command] * 5
+    assert program.speed == 1.0 and program.steering == pytest.approx(math.pi / 4)
+
+
+def test_a_bad_idle_is_refused_with_its_path():
+    document = genomes.empty_genome(idle='stop')
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': 'turn_left', 'time': 1, 'next': 1}]
+    assert genomes.validate(document)['idle'] == 'stop'
+    document['idle'] = 'coast'
+    with pytest.raises(genomes.GenomeError, match='idle'):
+        genomes.validate(document)
+
+
 def test_command_is_speed_level_and_steering_times_gain_clamped():
     program = Program(genome([
         {'id': 0, 'type': 'start', 'next': 1},

@@ -12,7 +12,7 @@ import math
 import os
 import re
 
-from fgnp_controller.genome import DEFAULT_MODEL, DEFAULT_STEERING_GAIN
+from fgnp_controller.genome import DEFAULT_MODEL, DEFAULT_STEERING_GAIN, KEEP_COMMAND, STOP
 from fgnp_controller.jsonio import read_limited, schema_message
 import jsonschema
 import yaml
@@ -91,7 +91,10 @@ SCHEMA = {
                         'name': {'type': 'string', 'pattern': '^[A-Za-z0-9_.-]{1,64}$'},
                         'points': _numbers(3)}}}},
             'steering_gain': dict(_NUM, exclusiveMinimum=0, maximum=1000,
-                                  default=DEFAULT_STEERING_GAIN)}},
+                                  default=DEFAULT_STEERING_GAIN),
+            # A step in which no node gives a command: keep the last one (the paper's
+            # reading) or stop the robot for that step (fgnp_controller.interpreter).
+            'idle': {'enum': [KEEP_COMMAND, STOP], 'default': KEEP_COMMAND}}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
         'world': {'type': 'object', 'default': {}},

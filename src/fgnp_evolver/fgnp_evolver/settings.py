@@ -102,6 +102,7 @@ class GenomeSettings:
     fuzzy_rl_model: str = _default('genome', 'fuzzy_rl_model')
     judgement_sets: dict = _default('genome', 'judgement_sets')  # type -> fuzzy sets (m, rad)
     steering_gain: float = _default('genome', 'steering_gain')  # 1/s
+    idle: str = _default('genome', 'idle')  # keep or stop: a step no node gives a command
 
     def __post_init__(self):
         """Keep the time range as a pair."""
@@ -215,7 +216,7 @@ class RunSettings:
     def genome_settings(self):
         """Return the keyword settings every random genome of the run carries."""
         return {'model': self.genome.fuzzy_rl_model,
-                'steering_gain': self.genome.steering_gain,
+                'steering_gain': self.genome.steering_gain, 'idle': self.genome.idle,
                 'speed_levels': self.fitness.speed_levels,
                 'speed_thresholds': self.fitness.ball_distances,
                 'judgement_sets': dict(DEFAULT_JUDGEMENT_SETS, **self.genome.judgement_sets)}

@@ -293,6 +293,18 @@ def test_resampling_ranks_the_top_again_on_all_their_episodes():
     assert pooled['wall_contacts'] == 4 and first['fitness'] > 0
 
 
+@pytest.mark.parametrize('idle', ['keep', 'stop'])
+def test_every_genome_of_a_run_carries_its_idle_setting(idle):
+    from fgnp_evolver.optimizer import optimizer_class
+    config = small_config(genome={'idle': idle})
+    population, _ = optimizer_class(config).initial_population(config)
+    # The default (keep, the paper's reading) is not written: genomes stay as they were.
+    assert {g.get('idle', 'keep') for g in population} == {idle}
+    assert all(('idle' in g) == (idle == 'stop') for g in population)
+    children = evolve(config.changed({'generations': 1}), ConnectionCountEvaluator()).population
+    assert {g.get('idle', 'keep') for g in children} == {idle}
+
+
 @pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0),
                                         ('resample_top', 3)])
 def test_cmaes_refuses_the_selection_orders(key, value):
@@ -307,6 +319,7 @@ def test_cmaes_refuses_the_selection_orders(key, value):
     ({'genome': {'time_range': [5, 1]}}, 'time_range'),
     ({'backend': 'gpu'}, 'backend'),
     ({'selection': {'resample_top': 3}}, 'resample_top and resample_episodes'),
+    ({'genome': {'idle': 'coast'}}, 'genome.idle'),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),
     ({'fitness': {'adjustments': [20, 6, 50, 15, float('inf'), 10]}},

@@ -42,6 +42,9 @@ arms:
   gnp_learned_resampled:     # (j) (i) with its top 10 played on 10 more episodes every
     kind: evolve             # generation, and 10 finalists for the pick
     config: evolve_learned_resampled.yaml
+  gnp_learned_stop:          # (k) (j) with genome.idle: stop (a step no node gives a command
+    kind: evolve             # stops the robot)
+    config: evolve_learned_stop.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)

@@ -42,3 +42,6 @@ arms:
   gnp_learned_resampled:
     kind: evolve
     config: evolve_learned_resampled.yaml
+  gnp_learned_stop:
+    kind: evolve
+    config: evolve_learned_stop.yaml
