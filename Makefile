@@ -27,46 +27,25 @@ build: setup
 evolve: build
 	@$(ENV) && ros2 run fgnp_evolver evolve $(ARGS)
 
-# The paper's exact node set (config/evolve_paper.yaml).
-evolve-paper: build
-	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_paper.yaml $(ARGS)
+# The other node sets, one config each (make evolve-X runs config/evolve_X.yaml):
+#   evolve-paper              the paper's exact node set
+#   evolve-learned            arm (f): GNP with pre-trained Fuzzy-RL behaviour nodes and no
+#                             hand-written behaviour node
+#   evolve-learned-steady     arm (g): (f) less shadow_ball, ranked by the mean less half the
+#                             episodes' standard deviation
+#   evolve-learned-field      arm (h): (g) with approach_field, an approach that sees the walls
+#   evolve-learned-judged     arm (i): (h) with twice its judgements of distance and half the
+#                             paper's instances
+#   evolve-learned-resampled  arm (j): (i) with its top 10 played on 10 more episodes every
+#                             generation
+#   evolve-learned-stop       arm (k): (j) with genome.idle: stop (a step in which no node gives
+#                             a command stops the robot)
+NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
+	evolve-learned-judged evolve-learned-resampled evolve-learned-stop
 
-# GNP with pre-trained Fuzzy-RL behaviour nodes and no hand-written behaviour node
-# (config/evolve_learned.yaml).
-evolve-learned: build
+$(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_learned.yaml $(ARGS)
-
-# Arm (g): the learned node set less shadow_ball, ranked by the mean less half the episodes'
-# standard deviation (config/evolve_learned_steady.yaml).
-evolve-learned-steady: build
-	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_learned_steady.yaml $(ARGS)
-
-# Arm (h): arm (g) with approach_field, an approach that sees the walls and can back off
-# (config/evolve_learned_field.yaml).
-evolve-learned-field: build
-	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_learned_field.yaml $(ARGS)
-
-# Arm (i): arm (h) with twice its judgements of distance and half the paper's instances
-# (config/evolve_learned_judged.yaml).
-evolve-learned-judged: build
-	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_learned_judged.yaml $(ARGS)
-
-# Arm (j): arm (i) with its top 10 played on 10 more episodes every generation
-# (config/evolve_learned_resampled.yaml).
-evolve-learned-resampled: build
-	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_learned_resampled.yaml $(ARGS)
-
-# Arm (k): arm (j) with genome.idle: stop, a step in which no node gives a command stops the
-# robot (config/evolve_learned_stop.yaml).
-evolve-learned-stop: build
-	@$(ENV) && ros2 run fgnp_evolver evolve \
-		--config src/fgnp_evolver/config/evolve_learned_stop.yaml $(ARGS)
+		--config src/fgnp_evolver/config/evolve_$(subst -,_,$*).yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
 # (shadow_ball and approach_field last: they start from hold_ball's and approach_ball's).
