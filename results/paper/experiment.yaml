@@ -38,6 +38,9 @@ arms:
   gnp_learned_judged:
     kind: evolve
     config: evolve_learned_judged.yaml
+  gnp_learned_stop:
+    kind: evolve
+    config: evolve_learned_stop.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
