@@ -19,6 +19,8 @@ controllers:
   cmaes_network: {kind: arm, arm: cmaes_network, results: results/paper}      # (e)
   gnp_learned: {kind: arm, arm: gnp_learned, results: results/paper}          # (f)
   gnp_orbit: {kind: arm, arm: gnp_orbit, results: results/paper}
+  gnp_learned_judged: {kind: arm, arm: gnp_learned_judged, results: results/paper}  # (i)
+  gnp_learned_stop: {kind: arm, arm: gnp_learned_stop, results: results/paper}      # (k)
 variants:
   default: {}
   grip_4: {max_acceleration: 4.0}          # m/s^2 (default 8)
