@@ -8,7 +8,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
-	models sensitivity experiment test docs fuzz \
+	evolve-learned-wait models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -40,8 +40,10 @@ evolve: build
 #                             generation
 #   evolve-learned-stop       arm (k): (j) with genome.idle: stop (a step in which no node gives
 #                             a command stops the robot)
+#   evolve-learned-wait       arm (l): (k) with genome.idle_wait: 30 (a standstill lasts at
+#                             most 30 steps in a row, then the kept command drives again)
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
-	evolve-learned-judged evolve-learned-resampled evolve-learned-stop
+	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \

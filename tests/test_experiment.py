@@ -15,7 +15,7 @@ import pytest
 
 EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
             'gnp_learned_field', 'gnp_learned_judged', 'gnp_learned_resampled',
-            'gnp_learned_stop')
+            'gnp_learned_stop', 'gnp_learned_wait')
 
 
 def tiny_config():
@@ -185,10 +185,13 @@ def test_the_resampled_arm_plays_its_top_on_more_episodes_every_generation(resul
 def test_the_stopping_arm_writes_its_idle_setting_into_best_json(results):
     where, _ = results
     # Its genomes stop the robot on a step no node commands; arm (j)'s keep the command.
-    for arm, idle in (('gnp_learned_resampled', None), ('gnp_learned_stop', 'stop')):
+    # Arm (l)'s standstills end after 30 steps.
+    for arm, idle, wait in (('gnp_learned_resampled', None, None),
+                            ('gnp_learned_stop', 'stop', None),
+                            ('gnp_learned_wait', 'stop', 30)):
         for seed in (0, 1):
             best = genomes.load(where / 'results' / arm / f'seed_{seed}' / 'best.json')
-            assert best.get('idle') == idle
+            assert (best.get('idle'), best.get('idle_wait')) == (idle, wait)
 
 
 def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):

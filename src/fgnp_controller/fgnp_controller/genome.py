@@ -15,6 +15,8 @@ speed_thresholds    Db1..Db3 (m) of the speed rule
 steering_gain       1/s: turn rate (rad/s) = steering angle (rad) x gain
 idle                optional: a step in which no node gives a command keeps the last one
                     (`keep`, the default) or stops the robot for that step (`stop`)
+idle_wait           optional, with `idle: stop`: a standstill lasts at most this many
+                    control steps in a row, then the kept command drives again
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
 behaviour_models    optional: learned node type -> installed model name or embedded model;
                     a type not named uses its shipped model `<type>_default`
@@ -186,6 +188,9 @@ def validate(document):
                           f'{len(levels) - 1} thresholds, got {len(thresholds)}')
     if any(b <= a for a, b in zip(thresholds, thresholds[1:])):
         raise GenomeError('$.speed_thresholds', 'thresholds must increase')
+    if 'idle_wait' in document and document.get('idle', KEEP_COMMAND) != STOP:
+        raise GenomeError('$.idle_wait', f'a wait needs idle: {STOP} (with idle: '
+                          f'{KEEP_COMMAND} the robot never stands still)')
     resolve_models(document)
     return document
 
@@ -355,12 +360,12 @@ def _node_class_or_none(kind):
 
 def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
                  speed_thresholds=PAPER_SPEED_THRESHOLDS, judgement_sets=None,
-                 steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND):
+                 steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND, idle_wait=None):
     """
     Return a genome with the paper's settings and no nodes yet (not valid until filled).
 
-    `idle` is written only when it is not the default, so genomes of the paper's reading
-    stay as they were.
+    `idle` and `idle_wait` (control steps) are written only when they are not the default,
+    so genomes of the paper's reading stay as they were.
     """
     document = {
         'format': FORMAT, 'version': VERSION, 'nodes': [],
@@ -370,6 +375,8 @@ def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
     }
     if idle != KEEP_COMMAND:
         document['idle'] = idle
+    if idle_wait is not None:
+        document['idle_wait'] = idle_wait
     return document
 
 

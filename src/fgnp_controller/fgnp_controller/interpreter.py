@@ -18,6 +18,9 @@ step with the previous command; `guard_events` counts these. With the genome's `
 nodes away from their wall), stops the robot instead (0 m/s, 0 rad/s): a command lasts only
 while a node gives it, so a loop of nodes that decide nothing cannot drive the robot into a
 wall for the rest of the episode. The speed level and steering are kept for the next node.
+With the genome's `idle_wait` as well, a standstill lasts at most that many steps in a row;
+then the kept speed level and steering drive again until a node gives a command, so a loop of
+nodes that decide nothing cannot park the robot for the rest of the episode either.
 
 The trace holds the id of the node active at each step (for a guard event, the judgement node
 where the chain stopped), and `visits` counts how often each node was entered.
@@ -55,6 +58,7 @@ class Program:
         self.max_angular_speed = float(max_angular_speed)
         self.steering_gain = float(genome['steering_gain'])
         self.stop_when_idle = genome.get('idle', KEEP_COMMAND) == STOP
+        self.idle_wait = genome.get('idle_wait')  # steps; None: a standstill has no limit
         self.record_trace = record_trace
         models = resolve_models(genome)
         if model is not None:
@@ -109,6 +113,7 @@ class Program:
         self.trace = []
         self.active = self.start
         self.guard_events = 0
+        self.idle_steps = 0  # steps in a row in which no node gave a command
         self.steps = 0
         self._learner = None
 
@@ -142,7 +147,7 @@ class Program:
                     if self.record_trace:
                         self.trace.append(self.ids[node])
                     if self.stop_when_idle:
-                        self.command = _STANDSTILL
+                        return self._idle_command()
                     return self.command
                 node = branches[node][impls[node].choose(observation, self._uniform,
                                                          self.sample)]
@@ -164,11 +169,22 @@ class Program:
         if self.record_trace:
             self.trace.append(self.ids[node])
         if self.stop_when_idle and change.speed is None and change.steering is None:
-            self.command = _STANDSTILL
-            return self.command
+            return self._idle_command()
+        self.idle_steps = 0
+        self.command = self._kept_command()
+        return self.command
+
+    def _kept_command(self):
         limit = self.max_angular_speed
-        angular = min(max(self.steering * self.steering_gain, -limit), limit)
-        self.command = (self.speed, angular)
+        return self.speed, min(max(self.steering * self.steering_gain, -limit), limit)
+
+    def _idle_command(self):
+        # Idle stop: stand still, but for no more than idle_wait steps in a row.
+        self.idle_steps += 1
+        if self.idle_wait is not None and self.idle_steps > self.idle_wait:
+            self.command = self._kept_command()
+        else:
+            self.command = _STANDSTILL
         return self.command
 
     def finish(self, observation):

@@ -151,6 +151,25 @@ def test_a_step_no_node_commands_keeps_the_command_or_stops_the_robot(idle):
     assert program.speed == 1.0 and program.steering == pytest.approx(math.pi / 4)
 
 
+def test_an_idle_wait_ends_the_standstill_and_starts_again_after_a_command():
+    # speed, turn_left, then avoid_east far from its wall for 4 steps, and round again: with
+    # idle_wait 2, the first 2 of the 4 stand still and the last 2 drive the kept command.
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'speed', 'time': 1, 'next': 2},
+        {'id': 2, 'type': 'turn_left', 'time': 1, 'next': 3},
+        {'id': 3, 'type': 'avoid_east', 'time': 4, 'next': 1},
+    ], steering_gain=1.0, idle='stop', idle_wait=2))
+    program.reset(0)
+    near = observation(distance=0.15)
+    commands = [program.step(near) for _ in range(12)]
+    drive = (1.0, pytest.approx(math.pi / 4))
+    still = (0.0, 0.0)
+    assert commands == [(1.0, 0.0), drive, still, still, drive, drive,
+                        drive, drive, still, still, drive, drive]
+    assert program.idle_steps == 4
+
+
 def test_a_bad_idle_is_refused_with_its_path():
     document = genomes.empty_genome(idle='stop')
     document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
@@ -158,6 +177,16 @@ def test_a_bad_idle_is_refused_with_its_path():
     assert genomes.validate(document)['idle'] == 'stop'
     document['idle'] = 'coast'
     with pytest.raises(genomes.GenomeError, match='idle'):
+        genomes.validate(document)
+    document['idle'] = 'stop'
+    for wait in (0, 2.5, 'long'):
+        document['idle_wait'] = wait
+        with pytest.raises(genomes.GenomeError, match=r'\$\.idle_wait'):
+            genomes.validate(document)
+    document['idle_wait'] = 30
+    assert genomes.validate(document)['idle_wait'] == 30
+    del document['idle']  # keep: the robot never stands still, so a wait means nothing
+    with pytest.raises(genomes.GenomeError, match='idle_wait: a wait needs idle: stop'):
         genomes.validate(document)
 
 

@@ -94,7 +94,10 @@ SCHEMA = {
                                   default=DEFAULT_STEERING_GAIN),
             # A step in which no node gives a command: keep the last one (the paper's
             # reading) or stop the robot for that step (fgnp_controller.interpreter).
-            'idle': {'enum': [KEEP_COMMAND, STOP], 'default': KEEP_COMMAND}}},
+            'idle': {'enum': [KEEP_COMMAND, STOP], 'default': KEEP_COMMAND},
+            # With idle stop: control steps a standstill lasts at most (null: no limit).
+            'idle_wait': {'type': ['integer', 'null'], 'minimum': 1, 'maximum': 1000000,
+                          'default': None}}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
         'world': {'type': 'object', 'default': {}},
@@ -300,14 +303,17 @@ def validate(config, source='config'):
     if bool(selection.get('resample_top')) != bool(selection.get('resample_episodes')):
         raise ConfigError(f'{source}: selection.resample_top and resample_episodes: both are '
                           'above 0 (resampling) or neither is')
-    low, high = config.get('genome', {}).get('time_range', [1, 1])
+    genome = config.get('genome', {})
+    if genome.get('idle_wait') is not None and genome.get('idle', KEEP_COMMAND) != STOP:
+        raise ConfigError(f'{source}: genome.idle_wait: a wait needs genome.idle: {STOP}')
+    low, high = genome.get('time_range', [1, 1])
     if low > high:
         raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')
     address = config.get('cluster', {}).get('address', '')
     if address and not CLUSTER_ADDRESS.fullmatch(address):
         raise ConfigError(f'{source}: cluster.address: {address!r} is not a Dask scheduler '
                           'address (host:port, or tcp://host:port)')
-    instances = config.get('genome', {}).get('instances')
+    instances = genome.get('instances')
     if instances is not None:
         problem = instances_problem(instances)
         if problem:

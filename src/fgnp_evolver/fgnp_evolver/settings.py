@@ -103,6 +103,7 @@ class GenomeSettings:
     judgement_sets: dict = _default('genome', 'judgement_sets')  # type -> fuzzy sets (m, rad)
     steering_gain: float = _default('genome', 'steering_gain')  # 1/s
     idle: str = _default('genome', 'idle')  # keep or stop: a step no node gives a command
+    idle_wait: int = _default('genome', 'idle_wait')  # steps a standstill lasts at most
 
     def __post_init__(self):
         """Keep the time range as a pair."""
@@ -217,6 +218,7 @@ class RunSettings:
         """Return the keyword settings every random genome of the run carries."""
         return {'model': self.genome.fuzzy_rl_model,
                 'steering_gain': self.genome.steering_gain, 'idle': self.genome.idle,
+                'idle_wait': self.genome.idle_wait,
                 'speed_levels': self.fitness.speed_levels,
                 'speed_thresholds': self.fitness.ball_distances,
                 'judgement_sets': dict(DEFAULT_JUDGEMENT_SETS, **self.genome.judgement_sets)}

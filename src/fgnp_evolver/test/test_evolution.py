@@ -305,6 +305,17 @@ def test_every_genome_of_a_run_carries_its_idle_setting(idle):
     assert {g.get('idle', 'keep') for g in children} == {idle}
 
 
+def test_every_genome_of_a_run_carries_its_idle_wait():
+    from fgnp_evolver.optimizer import optimizer_class
+    config = small_config(genome={'idle': 'stop', 'idle_wait': 30})
+    population, _ = optimizer_class(config).initial_population(config)
+    assert {g['idle_wait'] for g in population} == {30}
+    children = evolve(config.changed({'generations': 1}), ConnectionCountEvaluator()).population
+    assert {g['idle_wait'] for g in children} == {30}
+    plain, _ = optimizer_class(small_config()).initial_population(small_config())
+    assert not any('idle_wait' in g for g in plain)  # not written when there is no wait
+
+
 @pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0),
                                         ('resample_top', 3)])
 def test_cmaes_refuses_the_selection_orders(key, value):
@@ -320,6 +331,8 @@ def test_cmaes_refuses_the_selection_orders(key, value):
     ({'backend': 'gpu'}, 'backend'),
     ({'selection': {'resample_top': 3}}, 'resample_top and resample_episodes'),
     ({'genome': {'idle': 'coast'}}, 'genome.idle'),
+    ({'genome': {'idle_wait': 30}}, 'genome.idle_wait: a wait needs genome.idle: stop'),
+    ({'genome': {'idle': 'stop', 'idle_wait': 0}}, 'genome.idle_wait'),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),
     ({'fitness': {'adjustments': [20, 6, 50, 15, float('inf'), 10]}},

@@ -45,6 +45,9 @@ arms:
   gnp_learned_stop:          # (k) (j) with genome.idle: stop (a step no node gives a command
     kind: evolve             # stops the robot)
     config: evolve_learned_stop.yaml
+  gnp_learned_wait:          # (l) (k) with genome.idle_wait: 30 (a standstill lasts at most
+    kind: evolve             # 30 steps in a row, then the kept command drives again)
+    config: evolve_learned_wait.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)

@@ -45,3 +45,6 @@ arms:
   gnp_learned_stop:
     kind: evolve
     config: evolve_learned_stop.yaml
+  gnp_learned_wait:
+    kind: evolve
+    config: evolve_learned_wait.yaml
