@@ -188,6 +188,9 @@ def validate(document):
                           f'{len(levels) - 1} thresholds, got {len(thresholds)}')
     if any(b <= a for a, b in zip(thresholds, thresholds[1:])):
         raise GenomeError('$.speed_thresholds', 'thresholds must increase')
+    if type(document.get('idle_wait', 0)) is not int:  # the schema lets 30.0 through
+        raise GenomeError('$.idle_wait', 'a whole number of control steps, got '
+                          f"{document['idle_wait']!r}")
     if 'idle_wait' in document and document.get('idle', KEEP_COMMAND) != STOP:
         raise GenomeError('$.idle_wait', f'a wait needs idle: {STOP} (with idle: '
                           f'{KEEP_COMMAND} the robot never stands still)')

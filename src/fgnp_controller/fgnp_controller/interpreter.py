@@ -19,8 +19,9 @@ nodes away from their wall), stops the robot instead (0 m/s, 0 rad/s): a command
 while a node gives it, so a loop of nodes that decide nothing cannot drive the robot into a
 wall for the rest of the episode. The speed level and steering are kept for the next node.
 With the genome's `idle_wait` as well, a standstill lasts at most that many steps in a row;
-then the kept speed level and steering drive again until a node gives a command, so a loop of
-nodes that decide nothing cannot park the robot for the rest of the episode either.
+then the kept speed level and steering drive again until a node gives a command: such a loop
+can no longer park the robot for the rest of the episode, and can again drive it into a wall,
+as with `keep`, once the wait is over.
 
 The trace holds the id of the node active at each step (for a guard event, the judgement node
 where the chain stopped), and `visits` counts how often each node was entered.

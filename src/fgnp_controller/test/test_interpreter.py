@@ -170,6 +170,21 @@ def test_an_idle_wait_ends_the_standstill_and_starts_again_after_a_command():
     assert program.idle_steps == 4
 
 
+def test_an_idle_wait_ends_a_judgement_only_cycle_and_starts_again_each_episode():
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'turn_left', 'time': 1, 'next': 2},
+        {'id': 2, 'type': 'nearest_wall', 'branches': [3, 3, 3, 3]},
+        {'id': 3, 'type': 'nearest_wall', 'branches': [2, 2, 2, 2]},
+    ], steering_gain=1.0, idle='stop', idle_wait=3))
+    drive = (0.5, pytest.approx(math.pi / 4))
+    for seed in (0, 1):  # the second episode waits 3 steps again
+        program.reset(seed)
+        commands = [program.step(observation()) for _ in range(7)]
+        assert commands == [drive] + [(0.0, 0.0)] * 3 + [drive] * 3
+    assert program.guard_events == 6
+
+
 def test_a_bad_idle_is_refused_with_its_path():
     document = genomes.empty_genome(idle='stop')
     document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
@@ -179,7 +194,7 @@ def test_a_bad_idle_is_refused_with_its_path():
     with pytest.raises(genomes.GenomeError, match='idle'):
         genomes.validate(document)
     document['idle'] = 'stop'
-    for wait in (0, 2.5, 'long'):
+    for wait in (0, -1, 2.5, 30.0, True, 'long', 10 ** 7):
         document['idle_wait'] = wait
         with pytest.raises(genomes.GenomeError, match=r'\$\.idle_wait'):
             genomes.validate(document)

@@ -7,7 +7,9 @@
 # each, up to 1.3 m from the ball), and to stop inside the 15 cm band (seed 1). A wait that
 # ends leaves the robot no standstill longer than a brake, so a hold beside the ball has to be
 # one of the learned behaviours (hold_ball circles the ball at S1, where Algorithm 1 pays
-# Fa2), as the paper's robot, which cannot stand, has to.
+# Fa2), as the paper's robot, which cannot stand, has to. The price: once a wait is over, a
+# loop of nodes that decide nothing drives the kept command, as in arm (j), and can press the
+# robot against a wall again; evolution has to keep such loops out.
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_wait.yaml
 # Every other value is config/evolve.yaml's; the node types below replace its own.
 selection:

@@ -294,17 +294,24 @@ def validate(config, source='config'):
     if error is not None:
         raise ConfigError(f'{source}: {path_text(error.absolute_path)}: '
                           f'{schema_message(error)}')
+    genome = config.get('genome', {})
     if config.get('optimizer') == 'cmaes':
         for key in ('contacts_first', 'spread_penalty', 'resample_top'):
             if config.get('selection', {}).get(key):
                 raise ConfigError(f'{source}: selection.{key}: CMA-ES ranks by the fitness '
                                   'alone; it needs Algorithm 2 (optimizer gnp)')
+        if genome.get('idle', KEEP_COMMAND) != KEEP_COMMAND or genome.get('idle_wait'):
+            raise ConfigError(f"{source}: genome.idle: CMA-ES's network node gives a command "
+                              'every step, so it has no idle step; it needs optimizer gnp')
     selection = config.get('selection', {})
     if bool(selection.get('resample_top')) != bool(selection.get('resample_episodes')):
         raise ConfigError(f'{source}: selection.resample_top and resample_episodes: both are '
                           'above 0 (resampling) or neither is')
-    genome = config.get('genome', {})
-    if genome.get('idle_wait') is not None and genome.get('idle', KEEP_COMMAND) != STOP:
+    wait = genome.get('idle_wait')
+    if wait is not None and type(wait) is not int:  # the schema lets 30.0 through
+        raise ConfigError(f'{source}: genome.idle_wait: a whole number of control steps, '
+                          f'got {wait!r}')
+    if wait is not None and genome.get('idle', KEEP_COMMAND) != STOP:
         raise ConfigError(f'{source}: genome.idle_wait: a wait needs genome.idle: {STOP}')
     low, high = genome.get('time_range', [1, 1])
     if low > high:

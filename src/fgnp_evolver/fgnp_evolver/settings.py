@@ -103,7 +103,7 @@ class GenomeSettings:
     judgement_sets: dict = _default('genome', 'judgement_sets')  # type -> fuzzy sets (m, rad)
     steering_gain: float = _default('genome', 'steering_gain')  # 1/s
     idle: str = _default('genome', 'idle')  # keep or stop: a step no node gives a command
-    idle_wait: int = _default('genome', 'idle_wait')  # steps a standstill lasts at most
+    idle_wait: int | None = _default('genome', 'idle_wait')  # steps a standstill lasts at most
 
     def __post_init__(self):
         """Keep the time range as a pair."""

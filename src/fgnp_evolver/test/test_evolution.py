@@ -333,6 +333,8 @@ def test_cmaes_refuses_the_selection_orders(key, value):
     ({'genome': {'idle': 'coast'}}, 'genome.idle'),
     ({'genome': {'idle_wait': 30}}, 'genome.idle_wait: a wait needs genome.idle: stop'),
     ({'genome': {'idle': 'stop', 'idle_wait': 0}}, 'genome.idle_wait'),
+    ({'genome': {'idle': 'stop', 'idle_wait': 30.0}}, 'genome.idle_wait: a whole number'),
+    ({'optimizer': 'cmaes', 'genome': {'idle': 'stop'}}, "genome.idle: CMA-ES's network"),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),
     ({'fitness': {'adjustments': [20, 6, 50, 15, float('inf'), 10]}},
