@@ -8,7 +8,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
-	evolve-learned-wait models sensitivity experiment test docs fuzz \
+	evolve-learned-wait evolve-learned-standoff models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -42,18 +42,22 @@ evolve: build
 #                             a command stops the robot)
 #   evolve-learned-wait       arm (l): (k) with genome.idle_wait: 30 (a standstill lasts at
 #                             most 30 steps in a row, then the kept command drives again)
+#   evolve-learned-standoff   arm (m): (l) with stand_off, a learned hold of a ball by a wall,
+#                             and ball_wall_distance, the judgement that chooses it
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
-	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait
+	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
+	evolve-learned-standoff
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
 		--config src/fgnp_evolver/config/evolve_$(subst -,_,$*).yaml $(ARGS)
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
-# (shadow_ball and approach_field last: they start from hold_ball's and approach_ball's).
+# (shadow_ball, approach_field and stand_off last: they start from hold_ball's,
+# approach_ball's and shadow_ball's).
 models: build
 	@$(ENV) && for behaviour in pursuit approach_ball hold_ball escape_wall shadow_ball \
-			approach_field; do \
+			approach_field stand_off; do \
 		ros2 run fgnp_controller train_behaviour --behaviour $$behaviour --seed 0 \
 			-o src/fgnp_controller/models/$${behaviour}_default.json || exit 1; done
 

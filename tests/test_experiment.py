@@ -15,7 +15,7 @@ import pytest
 
 EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
             'gnp_learned_field', 'gnp_learned_judged', 'gnp_learned_resampled',
-            'gnp_learned_stop', 'gnp_learned_wait')
+            'gnp_learned_stop', 'gnp_learned_wait', 'gnp_learned_standoff')
 
 
 def tiny_config():
@@ -182,13 +182,26 @@ def test_the_resampled_arm_plays_its_top_on_more_episodes_every_generation(resul
     assert more == [80 * (g + 1) for g in range(3)]
 
 
+def test_the_standoff_arm_has_the_learned_stand_off_and_the_judgement_that_chooses_it(results):
+    where, _ = results
+    for seed in (0, 1):
+        best = genomes.load(
+            where / 'results' / 'gnp_learned_standoff' / f'seed_{seed}' / 'best.json')
+        types = {node['type'] for node in best['nodes']}
+        assert {'stand_off', 'ball_wall_distance', 'hold_ball', 'escape_wall',
+                'approach_field'} <= types
+        assert [s['points'] for s in best['judgement_sets']['ball_wall_distance']] == [
+            [0.25, 0.25, 0.26], [0.25, 0.26, 0.35], [0.26, 0.35, 0.35]]
+
+
 def test_the_stopping_arm_writes_its_idle_setting_into_best_json(results):
     where, _ = results
     # Its genomes stop the robot on a step no node commands; arm (j)'s keep the command.
     # Arm (l)'s standstills end after 30 steps.
     for arm, idle, wait in (('gnp_learned_resampled', None, None),
                             ('gnp_learned_stop', 'stop', None),
-                            ('gnp_learned_wait', 'stop', 30)):
+                            ('gnp_learned_wait', 'stop', 30),
+                            ('gnp_learned_standoff', 'stop', 30)):
         for seed in (0, 1):
             best = genomes.load(where / 'results' / arm / f'seed_{seed}' / 'best.json')
             assert (best.get('idle'), best.get('idle_wait')) == (idle, wait)

@@ -36,11 +36,18 @@ shadow_ball     hold_ball's two,       speed, turn rate     Algorithm 1's terms 
 approach_field  approach_ball's two,   speed (-S1, 0,       approach_ball's, -20 a decision
                 shadow_ball's two of   S1..S4), turn rate   at a wall (it goes on)
                 the wall               (mirrored by side)
+stand_off       shadow_ball's four     hold_ball's, a       Algorithm 1's terms over 15,
+                                       stop, slow turns,    -1 beyond 20 cm of the ball, -1
+                                       backing off; the     nearer than 7 cm, -20 at a
+                                       strongest rule's     wall, -3 touching the ball (it
+                                       (mirrored by side)   goes on); ends -3 on losing it
 ==============  =====================  ===================  ==============================
 
 hold_ball, approach_ball and escape_wall are trained on an open field or from poses near one
 wall; shadow_ball and approach_field on the real field, starting from hold_ball's and
-approach_ball's models (`Training.warm_start`).
+approach_ball's models (`Training.warm_start`); stand_off only where the ball lies by a wall
+(within `BY_WALL`: where hold_ball's 8 cm circle crosses the 15 cm band), starting from
+shadow_ball's.
 After training, each rule of the five but the pursuit keeps its `KEPT_CANDIDATES` best
 actions, the ones exploring in test mode may try (`Training.candidates`).
 
@@ -78,6 +85,10 @@ ARRIVED = 0.12  # m: approach_ball hands over within this of the ball
 NEAR = PAPER_SPEED_THRESHOLDS[0]  # m: Db1, within this hold_ball is paid
 TOO_NEAR = 0.07  # m: nearer, a corner of the robot is about to sweep the ball
 LOST = 0.60  # m: hold_ball has lost the ball beyond this
+KEEP_WITHIN = PAPER_SPEED_THRESHOLDS[1]  # m: Db2; stand_off keeps beside the ball within this
+# m: a ball this near a wall or nearer is stand_off's: hold_ball's 8 cm circle round it
+# crosses the 15 cm band (its centre within 15 + 8 cm of the wall), with 2 cm to spare.
+BY_WALL = 0.25
 OUT_OF_BAND = 0.20  # m: Dw1; escape_wall has done its job facing away this far from the wall
 FACING_AWAY = math.radians(100)  # rad: |angle_from_wall| beyond this faces away
 RUN_IN_UNTIL = 0.19  # m: escape_wall's run-in episodes start this near the wall
@@ -104,6 +115,14 @@ def ball_position(o):
     angle = o.heading + o.angle_to_ball
     return (robot_x + o.distance_to_ball * math.cos(angle),
             robot_y + o.distance_to_ball * math.sin(angle))
+
+
+def ball_wall_distance(o):
+    """Return the distance (m) from the ball's centre to the wall nearest it."""
+    north, east, south, west = o.wall_distances
+    half_length, half_width = 0.5 * (east + west), 0.5 * (north + south)
+    x, y = ball_position(o)
+    return min(half_width - y, half_length - x, y + half_width, x + half_length)
 
 
 def ball_gap(o):
@@ -202,6 +221,11 @@ def lost(o):
     return o.distance_to_ball > LOST
 
 
+def off_the_wall(o):
+    """stand_off's end: the ball is lost, or no longer within BY_WALL of a wall."""
+    return lost(o) or ball_wall_distance(o) > BY_WALL
+
+
 def escaped(o):
     """escape_wall's goal: facing away from the wall, OUT_OF_BAND or more from it."""
     return abs(o.angle_from_wall) > FACING_AWAY and o.distance_to_wall >= OUT_OF_BAND
@@ -242,6 +266,15 @@ def field_approach_reward(before, after, change):
     if arrived(after):
         return reward + (2.0 if change.speed == S1 else 0.0), True
     return reward, False
+
+
+def stand_off_reward(before, after, change):
+    """shadow_ball's reward, less 1 a decision beyond 20 cm of the ball."""
+    # Where the ball lies by a wall, Algorithm 1 pays most for standing 15 to 20 cm out
+    # facing away (Fa1, 20 a step; the band costs 50): the wall bonus shadow_ball learnt to
+    # take anywhere, far from the ball too. Here it is the job, but only beside the ball.
+    reward, ended = shadow_reward(before, after, change)
+    return reward - (after.distance_to_ball > KEEP_WITHIN), ended
 
 
 def shadow_reward(before, after, change):
@@ -477,6 +510,20 @@ _FIELD_APPROACH_PLACES = {'anywhere': lambda world, rng, seed: world.reset(seed=
                           'facing_wall': _facing_wall_start}
 
 
+def stand_off_start(world, seed):
+    """
+    Place the ball within BY_WALL of a wall, anywhere along it, the robot 7.8 to 50 cm away.
+
+    The ball 2 mm off the wall or more (corners too); the robot at any bearing and heading,
+    inside the field with 2 mm to spare (in the band or out of it).
+    """
+    rng = np.random.default_rng(seed)
+    wall = int(rng.integers(4))
+    ball_x, ball_y = _off_wall(world, wall, rng.uniform(-1.0, 1.0),
+                               rng.uniform(BALL_RADIUS + 0.002, BY_WALL))
+    return _robot_near(world, rng, seed, ball_x, ball_y, 0.078, 0.5)
+
+
 def _beside_wall(world, rng, wall, distance):
     # A point `distance` (m) from wall N, E, S or W of the field, within 0.4 m of its middle.
     along = rng.uniform(-0.4, 0.4)
@@ -660,8 +707,29 @@ APPROACH_FIELD = Behaviour(
                       warm_start='approach_ball_default', candidates=KEPT_CANDIDATES,
                       ends_at_contact=False))
 
+# stand_off's own actions: a stop, slow turns on the spot (facing away without a spin past
+# it) and backing off, straight or turning.
+_STAND = ((0.0, 0.0), (0.0, 4.0), (0.0, -4.0)) + _REVERSE
+# Its turn rate is the strongest rule's, as the speed is: a mean over the 16 rules that fire
+# left a stop turning (measured: on the spot on 81 % of the steps, never still).
+STRONGEST_TURN_RATE = FuzzyOutput('turn_rate', 'strongest')  # rad/s
+
+STAND_OFF = Behaviour(
+    name='stand_off',
+    summary='keep beside a ball that lies by a wall, out of the band: stand off facing away',
+    inputs=SHADOW_BALL.inputs,
+    outputs=(SPEED, STRONGEST_TURN_RATE),
+    actions=SHADOW_BALL.actions + _STAND,
+    features=shadow_features, command=ball_side_command, reward=stand_off_reward,
+    done=off_the_wall,
+    start=stand_off_start, world=WorldConfig(),
+    training=Training(episodes=10000, steps=300, hold=2, epsilon_start=0.1, epsilon_end=0.005,
+                      learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
+                      warm_start='shadow_ball_default', candidates=KEPT_CANDIDATES,
+                      ends_at_contact=False))
+
 BEHAVIOURS = {b.name: b for b in (PURSUIT, APPROACH_BALL, HOLD_BALL, ESCAPE_WALL,
-                                  SHADOW_BALL, APPROACH_FIELD)}
+                                  SHADOW_BALL, APPROACH_FIELD, STAND_OFF)}
 
 
 def observation_of(world, state):

@@ -25,8 +25,8 @@ import sys
 import numpy as np
 from tqdm import tqdm
 
-from .behaviours import (ARRIVED, BEHAVIOURS, escaped, GREW, NEAR, observation_of, S1,
-                         touched_ball, WALL_BAND)
+from .behaviours import (ARRIVED, BEHAVIOURS, escaped, GREW, KEEP_WITHIN, NEAR,
+                         observation_of, OUT_OF_BAND, S1, touched_ball, WALL_BAND)
 from .fql import FuzzyQModel
 from .genome import DEFAULT_STEERING_GAIN
 
@@ -137,12 +137,13 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
     episodes that arrived within ARRIVED at S1 untouched, touched the ball, touched a wall,
     escaped (facing away, OUT_OF_BAND out, within ESCAPE_STEPS); shares of the `steps` of
     every episode within NEAR of the ball, with a growing distance, within WALL_BAND of a wall,
-    touching a wall (`at_wall`).
+    touching a wall (`at_wall`), within KEEP_WITHIN of the ball out of the band (`kept`),
+    within OUT_OF_BAND of a wall facing away (`faced_away`, where Algorithm 1 pays Fa1).
     """
     from fgnp_sim.world import World
     world = World(behaviour.world)
     counts = dict.fromkeys(('arrived', 'touched', 'contact', 'escaped', 'near', 'grew',
-                            'band', 'at_wall'), 0)
+                            'band', 'at_wall', 'kept', 'faced_away'), 0)
     angles = []
     for seed in seeds:
         observation = observation_of(world, behaviour.start(world, seed))
@@ -160,6 +161,10 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
             counts['near'] += after.distance_to_ball < NEAR
             counts['grew'] += after.distance_to_ball - observation.distance_to_ball > GREW
             counts['band'] += after.distance_to_wall < WALL_BAND
+            counts['kept'] += (after.distance_to_ball <= KEEP_WITHIN
+                               and after.distance_to_wall >= WALL_BAND)
+            counts['faced_away'] += (after.distance_to_wall < OUT_OF_BAND
+                                     and abs(after.angle_from_wall) > math.pi / 2)
             _, ended = behaviour.reward(observation, after, change)
             observation = after
             if ended:
@@ -173,10 +178,8 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
     episodes = len(seeds)
     result = {key: counts[key] / episodes for key in ('arrived', 'touched', 'contact',
                                                       'escaped')}
-    result.update(near=counts['near'] / (episodes * steps),
-                  grew=counts['grew'] / (episodes * steps),
-                  band=counts['band'] / (episodes * steps),
-                  at_wall=counts['at_wall'] / (episodes * steps),
+    result.update({key: counts[key] / (episodes * steps)
+                   for key in ('near', 'grew', 'band', 'at_wall', 'kept', 'faced_away')},
                   mean_abs_angle=float(np.mean(angles)))
     return result
 
@@ -189,6 +192,7 @@ REPORTED = {
     'escape_wall': ('escaped', 'contact'),
     'shadow_ball': ('near', 'grew', 'band', 'touched', 'contact'),
     'approach_field': ('arrived', 'touched', 'contact', 'at_wall'),
+    'stand_off': ('kept', 'band', 'touched', 'contact', 'faced_away'),
 }
 HELD_OUT_SEEDS = range(10**6, 10**6 + 20)
 

@@ -1,9 +1,10 @@
 """
 The learned behaviours: their recipes give the shipped models, which learnt their behaviour.
 
-Each trained afresh by its recipe is the shipped model (shadow_ball's, about 12 minutes, and
-approach_field's, about 8, by `make models`; here their recipes are checked to be what the
-shipped models record, and their training to be seeded), and does its behaviour measurably
+Each trained afresh by its recipe is the shipped model (shadow_ball's, about 12 minutes,
+approach_field's, about 8, and stand_off's, about 7, by `make models`; here their recipes are
+checked to be what the shipped models record, and their training to be seeded), and does its
+behaviour measurably
 better than untrained, against a bar stated per node.
 
 The bars are on 20 (pursuit: 10) held-out episodes of the behaviour's own start distribution,
@@ -16,11 +17,12 @@ import math
 from fgnp_controller import behaviours, genome, train_behaviour
 from fgnp_controller.fql import FuzzyQModel
 from fgnp_controller.train_behaviour import figures, HELD_OUT_SEEDS, train, untrained_model
+from fgnp_sim.world import Pose
 import numpy as np
 import pytest
 
 NAMES = ('pursuit', 'approach_ball', 'hold_ball', 'escape_wall')
-WARM_STARTED = ('shadow_ball', 'approach_field')  # trained from another's model, at length
+WARM_STARTED = ('shadow_ball', 'approach_field', 'stand_off')  # from another's model, at length
 
 
 @pytest.fixture(scope='module')
@@ -149,6 +151,55 @@ def test_shadow_balls_starts_are_of_their_kind():
         assert behaviours.wall_gap(beside) > 0.016 and beside.distance_to_ball >= 0.078 - 1e-9
     with pytest.raises(ValueError, match='no shadow_ball start'):
         behaviours.shadow_start_of('anywhere')
+
+
+def test_stand_off_keeps_beside_a_ball_by_a_wall_out_of_the_band():
+    behaviour = behaviours.STAND_OFF
+    others = {name: figures(dataclasses.replace(behaviours.BEHAVIOURS[name],
+                                                start=behaviour.start, world=behaviour.world),
+                            genome.installed_model(f'{name}_default'), HELD_OUT_SEEDS)
+              for name in ('hold_ball', 'shadow_ball')}
+    before = figures(behaviour, untrained_model(behaviour), HELD_OUT_SEEDS)
+    after = figures(behaviour, genome.installed_model(behaviour.default_model), HELD_OUT_SEEDS)
+    # From its own starts: the ball within 25 cm of a wall, the robot 7.8 to 50 cm from it;
+    # against hold_ball's and shadow_ball's policies from the same starts. Bar: within 20 cm
+    # of the ball out of the 15 cm band on 65 % of the steps and more than either, in the
+    # band on under half as many steps as either, a wall touched in fewer episodes than
+    # either. Measured: kept 70 % (hold_ball 39 %, shadow_ball 46 %, untrained 2 %), band 6 %
+    # (19 and 43 %), a wall touched in 0 of 20 episodes (8 and 8; untrained 4).
+    assert after['kept'] >= 0.65 and before['kept'] < 0.1
+    assert all(after['kept'] > other['kept'] for other in others.values())
+    assert all(after['band'] < 0.5 * other['band'] for other in others.values())
+    assert all(after['contact'] < other['contact'] for other in others.values())
+
+
+def test_stand_offs_starts_put_the_ball_by_a_wall_and_it_judges_the_balls_wall():
+    from fgnp_sim.world import World
+    world = World(behaviours.STAND_OFF.world)
+    for seed in range(30):
+        state = behaviours.STAND_OFF.start(world, seed)
+        o = behaviours.observation_of(world, state)
+        true = min(world.half_length - abs(state.ball_x), world.half_width - abs(state.ball_y))
+        assert behaviours.ball_wall_distance(o) == pytest.approx(true, abs=1e-9)
+        assert behaviours.BALL_RADIUS < true <= behaviours.BY_WALL + 1e-9
+        assert 0.078 - 1e-9 <= o.distance_to_ball <= 0.5 + 1e-9
+        assert not behaviours.STAND_OFF.done(o)
+    # Past its job: the ball in the open (55 cm from the east wall, its nearest).
+    o = behaviours.observation_of(world, world.reset(seed=0, robot=Pose(0.0, 0.0, 0.0),
+                                                     ball=Pose(0.2, 0.0)))
+    assert behaviours.ball_wall_distance(o) == pytest.approx(world.half_length - 0.2)
+    assert behaviours.STAND_OFF.done(o)
+
+
+def test_stand_off_pays_only_beside_the_ball():
+    from fgnp_sim.observation import observe
+    change = behaviours.CommandChange(speed=0.0, steering=0.0)
+    # Standing 17 cm from the north wall facing away, the ball 10 cm off the wall: 15 cm
+    # from the ball Fa1 is paid, 40 cm from it, beyond 20 cm, it costs 1 a decision more.
+    beside = observe(0.0, 0.65 - 0.17, -math.pi / 2, 0.14, 0.55, 0.75, 0.65)
+    far = observe(0.0, 0.65 - 0.17, -math.pi / 2, 0.40, 0.55, 0.75, 0.65)
+    assert behaviours.stand_off_reward(beside, beside, change) == (pytest.approx(20 / 15), False)
+    assert behaviours.stand_off_reward(far, far, change) == (pytest.approx(20 / 15 - 1), False)
 
 
 @pytest.mark.parametrize('kind', ['mix', 'facing_wall'])

@@ -249,3 +249,19 @@ def test_avoid_wall_turns_away_only_when_near_and_facing():
     program.reset(0)
     far = Observation(0.0, 0.5, EAST, 0.4, 0.0, 0.0, (0.5, 0.4, 0.5, 0.5))
     assert program.step(far)[1] == 0.0
+
+
+def test_ball_wall_distance_judges_the_balls_distance_to_the_wall_nearest_it():
+    from fgnp_sim.observation import observe
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'ball_wall_distance', 'branches': [2, 3, 3]},
+        {'id': 2, 'type': 'turn_left', 'time': 1, 'next': 1},
+        {'id': 3, 'type': 'turn_right', 'time': 1, 'next': 1},
+    ]), branch_mode='max')
+    program.reset(0)
+    # The robot in the middle of the field both times (its nearest wall 65 cm off); the
+    # ball 10 cm from the east wall (near: within 25 cm), then 50 cm from it (far).
+    for ball_x in (0.65, 0.25):
+        program.step(observe(0.0, 0.0, 0.0, ball_x, 0.0, 0.75, 0.65))
+    assert program.trace == [2, 3]

@@ -1,8 +1,9 @@
-"""Built-in judgement node types: fuzzy judgements of the ball and the wall, the nearest wall."""
+"""Built-in judgement node types: fuzzy judgements of the ball and the walls, the nearest wall."""
 
 from fgnp_sim.observation import WALL_NAMES
 
 from . import JudgementNode
+from ..behaviours import ball_wall_distance
 from ..fuzzy import membership
 
 
@@ -28,9 +29,13 @@ class FuzzyJudgement(JudgementNode):
         """Return one branch per fuzzy set of this type."""
         return len(judgement_sets.get(cls.type_name, ()))
 
+    def measure(self, observation):
+        """Return the judged quantity of an Observation (its field `quantity`)."""
+        return getattr(observation, self.quantity)
+
     def choose(self, observation, uniform, sample):
         """Draw (or pick the largest) branch by membership of the judged quantity."""
-        x = getattr(observation, self.quantity)
+        x = self.measure(observation)
         degrees = [membership(a, b, c, x) for a, b, c in self.sets]
         total = sum(degrees)
         if total <= 0.0:
@@ -82,6 +87,23 @@ class WallDistance(FuzzyJudgement):
                     ('far', (0.19, 0.25, 0.25)))
 
 
+class BallWallDistance(FuzzyJudgement):
+    """
+    Judge the ball's distance (m) to the wall nearest it: near, middle, far (not the paper's).
+
+    Near is within 25 cm (`behaviours.BY_WALL`), where hold_ball's circle round the ball
+    crosses the 15 cm band and stand_off is the node to hold it; far is clear of it.
+    """
+
+    type_name = 'ball_wall_distance'
+    default_sets = (('near', (0.25, 0.25, 0.26)), ('middle', (0.25, 0.26, 0.35)),
+                    ('far', (0.26, 0.35, 0.35)))
+
+    def measure(self, observation):
+        """Return the ball's distance (m) to the wall nearest it, from the observation."""
+        return ball_wall_distance(observation)
+
+
 class NearestWall(JudgementNode):
     """Judge which wall is nearest: four branches, N, E, S, W."""
 
@@ -97,4 +119,4 @@ class NearestWall(JudgementNode):
         return observation.nearest_wall
 
 
-TYPES = (BallAngle, BallDistance, WallDistance, NearestWall)
+TYPES = (BallAngle, BallDistance, WallDistance, BallWallDistance, NearestWall)

@@ -94,5 +94,12 @@ class ApproachField(LearnedBehaviour):
     behaviour = behaviours.APPROACH_FIELD
 
 
+class StandOff(LearnedBehaviour):
+    """Keep beside a ball that lies by a wall, out of the 15 cm band: stand off facing away."""
+
+    type_name = 'stand_off'
+    behaviour = behaviours.STAND_OFF
+
+
 PAPER_TYPES = (FuzzyRL,)
-TYPES = (FuzzyRL, ApproachBall, HoldBall, EscapeWall, ShadowBall, ApproachField)
+TYPES = (FuzzyRL, ApproachBall, HoldBall, EscapeWall, ShadowBall, ApproachField, StandOff)

@@ -48,6 +48,9 @@ arms:
   gnp_learned_wait:          # (l) (k) with genome.idle_wait: 30 (a standstill lasts at most
     kind: evolve             # 30 steps in a row, then the kept command drives again)
     config: evolve_learned_wait.yaml
+  gnp_learned_standoff:      # (m) (l) with stand_off, a learned hold of a ball by a wall,
+    kind: evolve             # and ball_wall_distance, the judgement that chooses it
+    config: evolve_learned_standoff.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)

@@ -48,3 +48,6 @@ arms:
   gnp_learned_wait:
     kind: evolve
     config: evolve_learned_wait.yaml
+  gnp_learned_standoff:
+    kind: evolve
+    config: evolve_learned_standoff.yaml
