@@ -41,6 +41,9 @@ arms:
   gnp_learned_stop:
     kind: evolve
     config: evolve_learned_stop.yaml
+  gnp_learned_wait:
+    kind: evolve
+    config: evolve_learned_wait.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
