@@ -36,11 +36,12 @@ shadow_ball     hold_ball's two,       speed, turn rate     Algorithm 1's terms 
 approach_field  approach_ball's two,   speed (-S1, 0,       approach_ball's, -20 a decision
                 shadow_ball's two of   S1..S4), turn rate   at a wall (it goes on)
                 the wall               (mirrored by side)
-stand_off       shadow_ball's four     hold_ball's, a       Algorithm 1's terms over 15,
-                                       stop, slow turns,    -1 beyond 20 cm of the ball, -1
-                                       backing off; the     nearer than 7 cm, -20 at a
-                                       strongest rule's     wall, -3 touching the ball (it
-                                       (mirrored by side)   goes on); ends -3 on losing it
+stand_off       shadow_ball's four     speed, turn rate,    Algorithm 1's terms over 15,
+                                       both the strongest   -1 beyond 20 cm of the ball, -1
+                                       rule's (mirrored by  nearer than 7 cm, -20 at a
+                                       side): hold_ball's,  wall, -3 touching the ball (it
+                                       a stop, slow turns,  goes on); ends -4 on losing it
+                                       backing off          (-3, and -1 as beyond 20 cm)
 ==============  =====================  ===================  ==============================
 
 hold_ball, approach_ball and escape_wall are trained on an open field or from poses near one

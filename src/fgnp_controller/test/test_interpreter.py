@@ -252,16 +252,20 @@ def test_avoid_wall_turns_away_only_when_near_and_facing():
 
 
 def test_ball_wall_distance_judges_the_balls_distance_to_the_wall_nearest_it():
+    from fgnp_controller.nodes.judgement import BallWallDistance
     from fgnp_sim.observation import observe
+    sets = dict(genomes.DEFAULT_JUDGEMENT_SETS, ball_wall_distance=[
+        {'name': name, 'points': list(points)} for name, points in BallWallDistance.default_sets])
     program = Program(genome([
         {'id': 0, 'type': 'start', 'next': 1},
         {'id': 1, 'type': 'ball_wall_distance', 'branches': [2, 3, 3]},
         {'id': 2, 'type': 'turn_left', 'time': 1, 'next': 1},
         {'id': 3, 'type': 'turn_right', 'time': 1, 'next': 1},
-    ]), branch_mode='max')
+    ], judgement_sets=sets), branch_mode='max')
     program.reset(0)
-    # The robot in the middle of the field both times (its nearest wall 65 cm off); the
-    # ball 10 cm from the east wall (near: within 25 cm), then 50 cm from it (far).
-    for ball_x in (0.65, 0.25):
-        program.step(observe(0.0, 0.0, 0.0, ball_x, 0.0, 0.75, 0.65))
-    assert program.trace == [2, 3]
+    # The robot off the middle, turned (its nearest wall the south one, 25 cm off); the ball
+    # 10 cm from the north wall (near: within 25 cm), then 30 cm from the south wall (far),
+    # then 20 cm from the west wall (near), the robot facing another way each time.
+    for heading, ball in ((2.0, (0.1, 0.55)), (-1.0, (0.3, -0.35)), (0.5, (-0.55, -0.2))):
+        program.step(observe(0.2, -0.4, heading, *ball, 0.75, 0.65))
+    assert program.trace == [2, 3, 2]

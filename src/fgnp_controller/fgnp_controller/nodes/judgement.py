@@ -3,7 +3,7 @@
 from fgnp_sim.observation import WALL_NAMES
 
 from . import JudgementNode
-from ..behaviours import ball_wall_distance
+from ..behaviours import ball_wall_distance, BY_WALL
 from ..fuzzy import membership
 
 
@@ -96,8 +96,9 @@ class BallWallDistance(FuzzyJudgement):
     """
 
     type_name = 'ball_wall_distance'
-    default_sets = (('near', (0.25, 0.25, 0.26)), ('middle', (0.25, 0.26, 0.35)),
-                    ('far', (0.26, 0.35, 0.35)))
+    default_sets = (('near', (BY_WALL, BY_WALL, BY_WALL + 0.01)),
+                    ('middle', (BY_WALL, BY_WALL + 0.01, BY_WALL + 0.1)),
+                    ('far', (BY_WALL + 0.01, BY_WALL + 0.1, BY_WALL + 0.1)))
 
     def measure(self, observation):
         """Return the ball's distance (m) to the wall nearest it, from the observation."""
