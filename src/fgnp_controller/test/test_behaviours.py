@@ -21,6 +21,11 @@ from fgnp_sim.world import Pose
 import numpy as np
 import pytest
 
+# The module trains four behaviours afresh in one fixture (about 3 minutes on two idle
+# cores): its guard against a hang is longer than the package's 600 s, so that a loaded
+# machine (measured: beside an experiment, over 600 s) does not fail it on setup.
+pytestmark = pytest.mark.timeout(1800)
+
 NAMES = ('pursuit', 'approach_ball', 'hold_ball', 'escape_wall')
 WARM_STARTED = ('shadow_ball', 'approach_field', 'stand_off')  # from another's model, at length
 
