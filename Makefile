@@ -8,7 +8,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
-	evolve-learned-wait evolve-learned-standoff models sensitivity experiment test docs fuzz \
+	evolve-learned-wait evolve-learned-standoff evolve-learned-core models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -44,9 +44,11 @@ evolve: build
 #                             most 30 steps in a row, then the kept command drives again)
 #   evolve-learned-standoff   arm (m): (l) with stand_off, a learned hold of a ball by a wall,
 #                             and ball_wall_distance, the judgement that chooses it
+#   evolve-learned-core       arm (n): (l) with only the learned nodes, fuzzy_rl and the two
+#                             judgements a hand-wired GNP meets the bar with
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
-	evolve-learned-standoff
+	evolve-learned-standoff evolve-learned-core
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \

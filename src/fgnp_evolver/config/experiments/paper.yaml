@@ -51,6 +51,9 @@ arms:
   gnp_learned_standoff:      # (m) (l) with stand_off, a learned hold of a ball by a wall,
     kind: evolve             # and ball_wall_distance, the judgement that chooses it
     config: evolve_learned_standoff.yaml
+  gnp_learned_core:          # (n) (l) with only the learned nodes, fuzzy_rl and the two
+    kind: evolve             # judgements a hand-wired GNP meets the bar with
+    config: evolve_learned_core.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
