@@ -110,6 +110,26 @@ def test_branch_draws_are_seeded():
     assert run(5) != run(6)
 
 
+def test_a_judgement_visited_again_in_one_step_draws_its_branch_afresh():
+    # Ball 10 degrees right: `right` and `ahead` both fire. `right` leads back to the same
+    # judgement, `ahead` to a processing node: each visit must draw anew (the memberships are
+    # computed once per observation, the branch is not), so the chain ends on `ahead` long
+    # before the guard, and the node is visited more than once per step.
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'ball_angle', 'branches': [2, 1, 3, 2, 2]},
+        {'id': 2, 'type': 'turn_left', 'time': 1, 'next': 1},
+        {'id': 3, 'type': 'go_straight', 'time': 1, 'next': 1},
+    ] + [{'id': k, 'type': 'go_straight', 'time': 1, 'next': 1} for k in range(4, 40)]))
+    program.reset(7)  # 40 nodes: the guard ends a chain after 40 hops
+    steps = 500
+    for _ in range(steps):
+        program.step(observation(angle_to_ball=math.radians(-10.0)))
+    assert program.guard_events == 0
+    assert set(program.trace) == {3}
+    assert program.visits[1] > 1.1 * steps
+
+
 def test_the_guard_ends_a_judgement_only_cycle_with_the_previous_command():
     program = Program(genome([
         {'id': 0, 'type': 'start', 'next': 1},

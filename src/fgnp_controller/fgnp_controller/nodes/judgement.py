@@ -23,6 +23,8 @@ class FuzzyJudgement(JudgementNode):
         """Take the fuzzy sets for this type from the context."""
         super().__init__(params, context)
         self.sets = tuple(context.judgement_sets[self.type_name])
+        self._judged = None  # the Observation last judged, and what it gave:
+        self._total = self._largest = self._fixed = self._cumulative = None
 
     @classmethod
     def branch_count(cls, judgement_sets):
@@ -35,21 +37,36 @@ class FuzzyJudgement(JudgementNode):
 
     def choose(self, observation, uniform, sample):
         """Draw (or pick the largest) branch by membership of the judged quantity."""
+        if observation is not self._judged:
+            self._judge(observation)
+        if self._fixed is not None:
+            return self._fixed
+        if not sample:
+            return self._largest
+        threshold = uniform() * self._total
+        for index, cumulative in enumerate(self._cumulative):
+            if threshold < cumulative:
+                return index
+        return len(self._cumulative) - 1  # rounding at the top end
+
+    def _judge(self, observation):
+        # Once per observation: a judgement-only cycle visits a node many times in one step.
         x = self.measure(observation)
         degrees = [membership(a, b, c, x) for a, b, c in self.sets]
         total = sum(degrees)
+        self._judged = observation
+        self._total = total
+        self._fixed = None
         if total <= 0.0:
             # Sets that leave a gap: the set whose peak is nearest decides.
-            return min(range(len(self.sets)), key=lambda i: abs(self.sets[i][1] - x))
-        if not sample:
-            return degrees.index(max(degrees))
-        threshold = uniform() * total
-        cumulative = 0.0
-        for index, degree in enumerate(degrees):
-            cumulative += degree
-            if threshold < cumulative:
-                return index
-        return len(degrees) - 1  # rounding at the top end
+            self._fixed = min(range(len(self.sets)), key=lambda i: abs(self.sets[i][1] - x))
+            return
+        self._largest = degrees.index(max(degrees))
+        cumulative, running = [], 0.0
+        for degree in degrees:
+            running += degree
+            cumulative.append(running)
+        self._cumulative = cumulative
 
 
 class BallAngle(FuzzyJudgement):
