@@ -8,7 +8,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
-	evolve-learned-wait evolve-learned-standoff evolve-learned-core models sensitivity experiment test docs fuzz \
+	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -46,9 +46,11 @@ evolve: build
 #                             and ball_wall_distance, the judgement that chooses it
 #   evolve-learned-core       arm (n): (l) with only the learned nodes, fuzzy_rl and the two
 #                             judgements a hand-wired GNP meets the bar with
+#   evolve-learned-low-mutation  arm (o): (n) with each connection rewired with probability
+#                             0.03, not the paper's 0.1
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
-	evolve-learned-standoff evolve-learned-core
+	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \

@@ -54,6 +54,9 @@ arms:
   gnp_learned_core:          # (n) (l) with only the learned nodes, fuzzy_rl and the two
     kind: evolve             # judgements a hand-wired GNP meets the bar with
     config: evolve_learned_core.yaml
+  gnp_learned_low_mutation:  # (o) (n) with each connection rewired with probability 0.03,
+    kind: evolve             # not the paper's 0.1
+    config: evolve_learned_low_mutation.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
