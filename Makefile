@@ -8,7 +8,8 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
-	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation models sensitivity experiment test docs fuzz \
+	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
+	evolve-learned-one-step models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -48,9 +49,12 @@ evolve: build
 #                             judgements a hand-wired GNP meets the bar with
 #   evolve-learned-low-mutation  arm (o): (n) with each connection rewired with probability
 #                             0.03, not the paper's 0.1
+#   evolve-learned-one-step   arm (p): (n) with every processing node acting for 1 control
+#                             step, not 1 to 5
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
-	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation
+	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
+	evolve-learned-one-step
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \

@@ -57,6 +57,9 @@ arms:
   gnp_learned_low_mutation:  # (o) (n) with each connection rewired with probability 0.03,
     kind: evolve             # not the paper's 0.1
     config: evolve_learned_low_mutation.yaml
+  gnp_learned_one_step:      # (p) (n) with every processing node acting for 1 step, not 1
+    kind: evolve             # to 5
+    config: evolve_learned_one_step.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
