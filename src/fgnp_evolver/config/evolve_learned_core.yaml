@@ -7,16 +7,10 @@
 # learned behaviours, the paper's pre-trained pursuit node, and the two judgements, with
 # none of the paper's avoid and speed nodes and no nearest_wall or ball_angle.
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_core.yaml
-# Every other value is config/evolve.yaml's; the node types below replace its own.
-selection:
-  spread_penalty: 0.5
-  resample_top: 10           # individuals, by the generation's order
-  resample_episodes: 10      # more episodes each, new every generation
-validation:
-  finalists: 10
+# Every other value is config/evolve_learned_wait.yaml's (extends);
+# the node types below replace its own.
+extends: evolve_learned_wait.yaml
 genome:
-  idle: stop                 # a step no node gives a command: stand still,
-  idle_wait: 30              # for at most 30 steps in a row (0.5 s)
   instances:
     ball_distance: 6         # m: hold_ball below 30 cm, approach_field beyond 31 cm
     wall_distance: 6         # m: escape_wall within 18 cm
@@ -24,8 +18,3 @@ genome:
     hold_ball: 4
     escape_wall: 4
     fuzzy_rl: 2              # the paper's pre-trained pursuit node
-  judgement_sets:
-    ball_distance:           # m: hold_ball below 30 cm (it closes in at S1 and circles),
-      - {name: near, points: [0.30, 0.30, 0.31]}       # approach_field beyond 31 cm
-      - {name: middle, points: [0.30, 0.31, 0.50]}
-      - {name: far, points: [0.31, 0.50, 0.50]}

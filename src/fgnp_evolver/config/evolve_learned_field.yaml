@@ -10,9 +10,9 @@
 #   ball_distance  judge the distance to the ball: near (< 30 cm), middle, far
 #   wall_distance  judge the distance to the nearest wall: near (< 18 cm), middle, far
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_field.yaml
-# Every other value is config/evolve.yaml's; the node types below replace its own.
-selection:
-  spread_penalty: 0.5
+# Every other value is config/evolve_learned_steady.yaml's (extends);
+# the node types below replace its own.
+extends: evolve_learned_steady.yaml
 genome:
   instances:
     ball_angle: 4            # the paper's six and its two judgements
@@ -23,13 +23,8 @@ genome:
     avoid_west: 2
     speed: 4
     fuzzy_rl: 4
-    ball_distance: 4
+    ball_distance: 4         # m: hold_ball below 30 cm, approach_field beyond 31 cm
     wall_distance: 4
     approach_field: 4
     hold_ball: 4
     escape_wall: 4
-  judgement_sets:
-    ball_distance:           # m: hold_ball below 30 cm (it closes in at S1 and circles),
-      - {name: near, points: [0.30, 0.30, 0.31]}       # approach_field beyond 31 cm
-      - {name: middle, points: [0.30, 0.31, 0.50]}
-      - {name: far, points: [0.31, 0.50, 0.50]}

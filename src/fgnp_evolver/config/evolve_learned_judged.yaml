@@ -11,9 +11,9 @@
 #   ball_distance  judge the distance to the ball: near (< 30 cm), middle, far
 #   wall_distance  judge the distance to the nearest wall: near (< 18 cm), middle, far
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_judged.yaml
-# Every other value is config/evolve.yaml's; the node types below replace its own.
-selection:
-  spread_penalty: 0.5
+# Every other value is config/evolve_learned_field.yaml's (extends);
+# the node types below replace its own.
+extends: evolve_learned_field.yaml
 genome:
   instances:
     ball_angle: 2            # the paper's six and its two judgements, half as many
@@ -29,8 +29,3 @@ genome:
     approach_field: 4
     hold_ball: 4
     escape_wall: 4
-  judgement_sets:
-    ball_distance:           # m: hold_ball below 30 cm (it closes in at S1 and circles),
-      - {name: near, points: [0.30, 0.30, 0.31]}       # approach_field beyond 31 cm
-      - {name: middle, points: [0.30, 0.31, 0.50]}
-      - {name: far, points: [0.31, 0.50, 0.50]}

@@ -6,27 +6,6 @@
 # 29 % (median 0). Arm (n) seed 1's search never found the composition its selection would
 # have ranked first (89 % of 3-episode draws).
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_low_mutation.yaml
-# Every other value is config/evolve_learned_core.yaml's (the node types below replace
-# config/evolve.yaml's own).
+# Every other value is config/evolve_learned_core.yaml's (extends), its node types too.
+extends: evolve_learned_core.yaml
 mutation_probability: 0.03   # per connection gene (the paper's 0.1)
-selection:
-  spread_penalty: 0.5
-  resample_top: 10           # individuals, by the generation's order
-  resample_episodes: 10      # more episodes each, new every generation
-validation:
-  finalists: 10
-genome:
-  idle: stop                 # a step no node gives a command: stand still,
-  idle_wait: 30              # for at most 30 steps in a row (0.5 s)
-  instances:
-    ball_distance: 6         # m: hold_ball below 30 cm, approach_field beyond 31 cm
-    wall_distance: 6         # m: escape_wall within 18 cm
-    approach_field: 4
-    hold_ball: 4
-    escape_wall: 4
-    fuzzy_rl: 2              # the paper's pre-trained pursuit node
-  judgement_sets:
-    ball_distance:           # m: hold_ball below 30 cm (it closes in at S1 and circles),
-      - {name: near, points: [0.30, 0.30, 0.31]}       # approach_field beyond 31 cm
-      - {name: middle, points: [0.30, 0.31, 0.50]}
-      - {name: far, points: [0.31, 0.50, 0.50]}

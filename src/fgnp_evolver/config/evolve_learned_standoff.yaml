@@ -11,16 +11,10 @@
 #                       facing away
 #   ball_wall_distance  the ball's distance (m) to the wall nearest it: near, middle, far
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_standoff.yaml
-# Every other value is config/evolve.yaml's; the node types below replace its own.
-selection:
-  spread_penalty: 0.5
-  resample_top: 10           # individuals, by the generation's order
-  resample_episodes: 10      # more episodes each, new every generation
-validation:
-  finalists: 10
+# Every other value is config/evolve_learned_wait.yaml's (extends);
+# the node types below replace its own.
+extends: evolve_learned_wait.yaml
 genome:
-  idle: stop                 # a step no node gives a command: stand still,
-  idle_wait: 30              # for at most 30 steps in a row (0.5 s)
   instances:
     ball_angle: 2            # the paper's six and its two judgements, half as many
     nearest_wall: 2
@@ -38,10 +32,6 @@ genome:
     stand_off: 4
     ball_wall_distance: 4    # m: stand_off within 25 cm of a wall, hold_ball beyond
   judgement_sets:
-    ball_distance:           # m: hold_ball below 30 cm (it closes in at S1 and circles),
-      - {name: near, points: [0.30, 0.30, 0.31]}       # approach_field beyond 31 cm
-      - {name: middle, points: [0.30, 0.31, 0.50]}
-      - {name: far, points: [0.31, 0.50, 0.50]}
     ball_wall_distance:
       - {name: near, points: [0.25, 0.25, 0.26]}
       - {name: middle, points: [0.25, 0.26, 0.35]}

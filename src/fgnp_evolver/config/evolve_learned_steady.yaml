@@ -11,7 +11,9 @@
 #   ball_distance  judge the distance to the ball: near (< 30 cm), middle, far
 #   wall_distance  judge the distance to the nearest wall: near (< 18 cm), middle, far
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_steady.yaml
-# Every other value is config/evolve.yaml's; the node types below replace its own.
+# Every other value is config/evolve_learned.yaml's (extends);
+# the node types below replace its own.
+extends: evolve_learned.yaml
 selection:
   spread_penalty: 0.5
 genome:
@@ -29,8 +31,3 @@ genome:
     approach_ball: 4
     hold_ball: 4
     escape_wall: 4
-  judgement_sets:
-    ball_distance:           # m: hold_ball below 30 cm (it closes in at S1 and circles),
-      - {name: near, points: [0.30, 0.30, 0.31]}       # approach_ball beyond 31 cm
-      - {name: middle, points: [0.30, 0.31, 0.50]}
-      - {name: far, points: [0.31, 0.50, 0.50]}

@@ -11,32 +11,7 @@
 # loop of nodes that decide nothing drives the kept command, as in arm (j), and can press the
 # robot against a wall again; evolution has to keep such loops out.
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_wait.yaml
-# Every other value is config/evolve.yaml's; the node types below replace its own.
-selection:
-  spread_penalty: 0.5
-  resample_top: 10           # individuals, by the generation's order
-  resample_episodes: 10      # more episodes each, new every generation
-validation:
-  finalists: 10
+# Every other value is config/evolve_learned_stop.yaml's (extends), its node types too.
+extends: evolve_learned_stop.yaml
 genome:
-  idle: stop                 # a step no node gives a command: stand still,
-  idle_wait: 30              # for at most 30 steps in a row (0.5 s)
-  instances:
-    ball_angle: 2            # the paper's six and its two judgements, half as many
-    nearest_wall: 2
-    avoid_north: 1
-    avoid_east: 1
-    avoid_south: 1
-    avoid_west: 1
-    speed: 2
-    fuzzy_rl: 2
-    ball_distance: 8         # the judgements of distance, twice as many
-    wall_distance: 8
-    approach_field: 4
-    hold_ball: 4
-    escape_wall: 4
-  judgement_sets:
-    ball_distance:           # m: hold_ball below 30 cm (it closes in at S1 and circles),
-      - {name: near, points: [0.30, 0.30, 0.31]}       # approach_field beyond 31 cm
-      - {name: middle, points: [0.30, 0.31, 0.50]}
-      - {name: far, points: [0.31, 0.50, 0.50]}
+  idle_wait: 30              # a standstill lasts at most 30 steps in a row (0.5 s)

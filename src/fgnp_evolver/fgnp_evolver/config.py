@@ -170,9 +170,37 @@ def shipped_config_path(name):
 def load_config(path=None):
     """Read a config file (default: the shipped one); raise ConfigError."""
     path = path or default_config_path()
-    document = read_yaml_mapping(path)
+    document = read_config_document(path)
     merged = overlay(base_defaults(), document) if path != default_config_path() else document
     return validate(merged, path)
+
+
+def read_config_document(path, _chain=()):
+    """
+    Read a partial config with its `extends` resolved: a mapping without that key.
+
+    `extends: <file name>` names the shipped config (beside config/evolve.yaml) this one is a
+    variant of: that config's values first (resolved the same way), this file's over them,
+    its node set replacing the parent's, so an arm's config holds only what makes it that arm.
+    """
+    document = read_yaml_mapping(path)
+    if not isinstance(document, dict) or 'extends' not in document:
+        return document
+    parent = document.pop('extends')
+    if not isinstance(parent, str) or not parent or os.path.basename(parent) != parent:
+        raise ConfigError(f'{path}: extends: the file name of a shipped evolve config, got '
+                          f'{parent!r:.60}')
+    parent_path = shipped_config_path(parent)
+    if not os.path.isfile(parent_path):
+        raise ConfigError(f'{path}: extends: no shipped evolve config {parent!r} in '
+                          f'{os.path.dirname(parent_path)}')
+    chain = _chain + (os.path.realpath(path),)
+    if os.path.realpath(parent_path) in chain:
+        raise ConfigError(f'{path}: extends: {parent!r} leads back to this config (a cycle)')
+    base = read_config_document(parent_path, chain)
+    if not isinstance(base, dict):
+        raise ConfigError(f'{path}: extends: {parent!r} is not a mapping of settings')
+    return overlay(base, document)
 
 
 def overlay(base, partial):

@@ -27,7 +27,7 @@ from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atom
 
 from . import baselines
 from .config import (ConfigError, default_config_path, load_config, merge, overlay, path_text,
-                     read_yaml_mapping, shipped_config_path)
+                     read_config_document, read_yaml_mapping, shipped_config_path)
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
 from .evolution import chosen, evolve, expected_pick_mode, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
@@ -142,7 +142,7 @@ def run_config(experiment, arm, seed):
     if 'config' in arm:
         # A variant: a shipped partial evolve config on top (its node set, or another
         # optimizer).
-        config = overlay(config, read_yaml_mapping(shipped_config_path(arm['config'])))
+        config = overlay(config, read_config_document(shipped_config_path(arm['config'])))
     # The experiment's overrides last: they hold for every arm (a tiny experiment's sizes).
     config = merge(merge(config, experiment.get('evolve', {})), {'seed': seed})
     return RunSettings.from_config(
