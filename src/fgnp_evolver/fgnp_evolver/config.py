@@ -175,6 +175,9 @@ def load_config(path=None):
     return validate(merged, path)
 
 
+_CONFIG_NAME = re.compile(r'[A-Za-z0-9_-][A-Za-z0-9_.-]*\.yaml')
+
+
 def read_config_document(path, _chain=()):
     """
     Read a partial config with its `extends` resolved: a mapping without that key.
@@ -187,7 +190,7 @@ def read_config_document(path, _chain=()):
     if not isinstance(document, dict) or 'extends' not in document:
         return document
     parent = document.pop('extends')
-    if not isinstance(parent, str) or not parent or os.path.basename(parent) != parent:
+    if not isinstance(parent, str) or not _CONFIG_NAME.fullmatch(parent):
         raise ConfigError(f'{path}: extends: the file name of a shipped evolve config, got '
                           f'{parent!r:.60}')
     parent_path = shipped_config_path(parent)

@@ -42,6 +42,7 @@ def test_a_config_of_ones_own_can_extend_a_shipped_one(tmp_path):
 @pytest.mark.parametrize('parent, words', [
     ('5', 'file name'), ("''", 'file name'), ('[evolve.yaml]', 'file name'),
     ('../config/evolve.yaml', 'file name'), ('/etc/passwd', 'file name'),
+    ('"evolve\\0.yaml"', 'file name'), ('..yaml', 'file name'),
     ('nothing.yaml', 'no shipped evolve config'),
 ])
 def test_an_extends_that_names_no_shipped_config_is_refused(tmp_path, parent, words):
