@@ -9,7 +9,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
-	evolve-learned-one-step models sensitivity experiment test docs fuzz \
+	evolve-learned-one-step evolve-learned-repeat models sensitivity experiment test docs fuzz \
 	soak bench lint lock clean
 
 all: build
@@ -51,10 +51,12 @@ evolve: build
 #                             0.03, not the paper's 0.1
 #   evolve-learned-one-step   arm (p): (n) with every processing node acting for 1 control
 #                             step, not 1 to 5
+#   evolve-learned-repeat     arm (q): (p) with genome.idle: repeat (a judgement-only cycle
+#                             runs the last processing node again, not its command blind)
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
 	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
-	evolve-learned-one-step
+	evolve-learned-one-step evolve-learned-repeat
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \

@@ -14,7 +14,8 @@ speed_levels        S1..S4 (m/s); the initial level is S1
 speed_thresholds    Db1..Db3 (m) of the speed rule
 steering_gain       1/s: turn rate (rad/s) = steering angle (rad) x gain
 idle                optional: a step in which no node gives a command keeps the last one
-                    (`keep`, the default) or stops the robot for that step (`stop`)
+                    (`keep`, the default) or stops the robot for that step (`stop`); or
+                    (`repeat`) a judgement-only cycle runs the last processing node again
 idle_wait           optional, with `idle: stop`: a standstill lasts at most this many
                     control steps in a row, then the kept command drives again
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
@@ -67,7 +68,8 @@ DEFAULT_JUDGEMENT_SETS = {'ball_angle': [
     for name, points in BALL_ANGLE_SETS]}
 DEFAULT_STEERING_GAIN = 10.0  # 1/s
 # What a step in which no node gives a command does (the genome's `idle`).
-KEEP_COMMAND, STOP = 'keep', 'stop'
+KEEP_COMMAND, STOP, REPEAT_NODE = 'keep', 'stop', 'repeat'
+IDLE_MODES = (KEEP_COMMAND, STOP, REPEAT_NODE)
 
 
 class GenomeError(ValueError):

@@ -21,7 +21,11 @@ wall for the rest of the episode. The speed level and steering are kept for the 
 With the genome's `idle_wait` as well, a standstill lasts at most that many steps in a row;
 then the kept speed level and steering drive again until a node gives a command: such a loop
 can no longer park the robot for the rest of the episode, and can again drive it into a wall,
-as with `keep`, once the wait is over.
+as with `keep`, once the wait is over. With `idle` set to `repeat`, a judgement-only cycle
+runs the processing node that acted last once more on the step's observation (the graph
+stays where the cycle is): the behaviour lasts until a judgement hands over to another, and
+what it commands follows what it sees, where `keep` drives its last command blind (before
+any node has acted, the step keeps the first command, as with `keep`).
 
 The trace holds the id of the node active at each step (for a guard event, the judgement node
 where the chain stopped), and `visits` counts how often each node was entered.
@@ -30,7 +34,7 @@ where the chain stopped), and `visits` counts how often each node was entered.
 import numpy as np
 
 from . import nodes as node_types
-from .genome import KEEP_COMMAND, PURSUIT_TYPE, resolve_models, STOP
+from .genome import KEEP_COMMAND, PURSUIT_TYPE, REPEAT_NODE, resolve_models, STOP
 
 START_KIND, JUDGEMENT_KIND, PROCESSING_KIND = range(3)
 SAMPLE, MAX = 'sample', 'max'
@@ -59,6 +63,7 @@ class Program:
         self.max_angular_speed = float(max_angular_speed)
         self.steering_gain = float(genome['steering_gain'])
         self.stop_when_idle = genome.get('idle', KEEP_COMMAND) == STOP
+        self.repeat_when_idle = genome.get('idle', KEEP_COMMAND) == REPEAT_NODE
         self.idle_wait = genome.get('idle_wait')  # steps; None: a standstill has no limit
         self.record_trace = record_trace
         models = resolve_models(genome)
@@ -115,6 +120,7 @@ class Program:
         self.active = self.start
         self.guard_events = 0
         self.idle_steps = 0  # steps in a row in which no node gave a command
+        self.last_processing = -1  # the index of the node that acted last (none yet)
         self.steps = 0
         self._learner = None
 
@@ -145,6 +151,8 @@ class Program:
                     self.guard_events += 1
                     self.current = node
                     self.active = node
+                    if self.repeat_when_idle and self.last_processing >= 0:
+                        return self._repeat_last(observation)
                     if self.record_trace:
                         self.trace.append(self.ids[node])
                     if self.stop_when_idle:
@@ -155,14 +163,8 @@ class Program:
             visits[node] += 1
             self.current = node
             self.remaining = self.times[node]
-        impl = self.impls[node]
-        change = impl.act(observation)
-        if change.speed is not None:
-            self.speed = change.speed
-        if change.steering is not None:
-            self.steering = change.steering
-        if self.learn_online and impl.learns:
-            self._learner = impl
+        change = self._act(node, observation)
+        self.last_processing = node
         self.remaining -= 1
         if self.remaining == 0:
             self.current = self.next[node]
@@ -172,6 +174,28 @@ class Program:
         if self.stop_when_idle and change.speed is None and change.steering is None:
             return self._idle_command()
         self.idle_steps = 0
+        self.command = self._kept_command()
+        return self.command
+
+    def _act(self, node, observation):
+        # The processing node acts once on this step's observation.
+        impl = self.impls[node]
+        change = impl.act(observation)
+        if change.speed is not None:
+            self.speed = change.speed
+        if change.steering is not None:
+            self.steering = change.steering
+        if self.learn_online and impl.learns:
+            self._learner = impl
+        return change
+
+    def _repeat_last(self, observation):
+        # Idle repeat: the last processing node acts again, the graph stays where it is.
+        node = self.last_processing
+        self._act(node, observation)
+        self.active = node
+        if self.record_trace:
+            self.trace.append(self.ids[node])
         self.command = self._kept_command()
         return self.command
 

@@ -4,7 +4,7 @@ import math
 
 from fgnp_controller import genome as genomes
 from fgnp_controller.interpreter import Program
-from fgnp_sim.observation import EAST, Observation
+from fgnp_sim.observation import EAST, NORTH, Observation
 import numpy as np
 import pytest
 
@@ -203,6 +203,50 @@ def test_an_idle_wait_ends_a_judgement_only_cycle_and_starts_again_each_episode(
         commands = [program.step(observation()) for _ in range(7)]
         assert commands == [drive] + [(0.0, 0.0)] * 3 + [drive] * 3
     assert program.guard_events == 6
+
+
+def test_idle_repeat_runs_the_last_processing_node_again_in_a_judgement_only_cycle():
+    # The speed node, then a judgement-only cycle: with repeat, the speed node goes on acting
+    # on what it sees, as a program of that node alone does; keep drives its first command.
+    cycle = [{'id': 0, 'type': 'start', 'next': 1},
+             {'id': 1, 'type': 'speed', 'time': 1, 'next': 2},
+             {'id': 2, 'type': 'nearest_wall', 'branches': [3, 3, 3, 3]},
+             {'id': 3, 'type': 'nearest_wall', 'branches': [2, 2, 2, 2]}]
+    alone = Program(genome([{'id': 0, 'type': 'start', 'next': 1},
+                            {'id': 1, 'type': 'speed', 'time': 1, 'next': 1}]))
+    seen = [observation(distance=d) for d in (0.15, 0.15, 0.6, 0.9, 0.3, 0.05)]
+    alone.reset(0)
+    wanted = [alone.step(o) for o in seen]
+    assert len(set(wanted)) >= 3  # the speed node commands differently on these
+    repeat = Program(genome(cycle, idle='repeat'))
+    assert repeat.genome['idle'] == 'repeat'
+    repeat.reset(0)
+    assert [repeat.step(o) for o in seen] == wanted
+    assert repeat.guard_events == 5 and repeat.trace == [1] * 6
+    assert repeat.visit_counts()[1] == 1  # acting again is not entering the node again
+    keep = Program(genome(cycle))
+    keep.reset(0)
+    assert [keep.step(o) for o in seen] == [wanted[0]] * 6
+
+
+def test_idle_repeat_keeps_the_first_command_until_a_node_has_acted_in_the_episode():
+    # A cycle of two judgements that leaves for the speed node only with the east wall
+    # nearest: the first episode sees it once, the second never.
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'nearest_wall', 'branches': [2, 3, 2, 2]},
+        {'id': 2, 'type': 'nearest_wall', 'branches': [1, 1, 1, 1]},
+        {'id': 3, 'type': 'speed', 'time': 1, 'next': 1},
+    ], idle='repeat'))
+    east, north = observation(distance=0.15), observation(distance=0.15, wall=NORTH)
+    program.reset(0)
+    first = program.command
+    moved = [program.step(o) for o in (east, north, north)]
+    assert moved[0] != first and moved == [moved[0]] * 3 and program.trace == [3, 3, 3]
+    program.reset(1)
+    assert program.command == first
+    assert [program.step(north) for _ in range(3)] == [first] * 3
+    assert set(program.trace) <= {1, 2} and program.guard_events == 3
 
 
 def test_a_bad_idle_is_refused_with_its_path():

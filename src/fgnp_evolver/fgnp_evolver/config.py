@@ -12,7 +12,8 @@ import math
 import os
 import re
 
-from fgnp_controller.genome import DEFAULT_MODEL, DEFAULT_STEERING_GAIN, KEEP_COMMAND, STOP
+from fgnp_controller.genome import (
+    DEFAULT_MODEL, DEFAULT_STEERING_GAIN, IDLE_MODES, KEEP_COMMAND, STOP)
 from fgnp_controller.jsonio import read_limited, schema_message
 import jsonschema
 import yaml
@@ -93,8 +94,9 @@ SCHEMA = {
             'steering_gain': dict(_NUM, exclusiveMinimum=0, maximum=1000,
                                   default=DEFAULT_STEERING_GAIN),
             # A step in which no node gives a command: keep the last one (the paper's
-            # reading) or stop the robot for that step (fgnp_controller.interpreter).
-            'idle': {'enum': [KEEP_COMMAND, STOP], 'default': KEEP_COMMAND},
+            # reading), stop the robot for that step, or run the last processing node
+            # again in a judgement-only cycle (fgnp_controller.interpreter).
+            'idle': {'enum': list(IDLE_MODES), 'default': KEEP_COMMAND},
             # With idle stop: control steps a standstill lasts at most (null: no limit).
             'idle_wait': {'type': ['integer', 'null'], 'minimum': 1, 'maximum': 1000000,
                           'default': None}}},

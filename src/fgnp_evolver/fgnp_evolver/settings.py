@@ -102,7 +102,7 @@ class GenomeSettings:
     fuzzy_rl_model: str = _default('genome', 'fuzzy_rl_model')
     judgement_sets: dict = _default('genome', 'judgement_sets')  # type -> fuzzy sets (m, rad)
     steering_gain: float = _default('genome', 'steering_gain')  # 1/s
-    idle: str = _default('genome', 'idle')  # keep or stop: a step no node gives a command
+    idle: str = _default('genome', 'idle')  # keep, stop or repeat: a step no node commands
     idle_wait: int | None = _default('genome', 'idle_wait')  # steps a standstill lasts at most
 
     def __post_init__(self):

@@ -17,6 +17,9 @@ def test_an_arm_config_is_its_parent_and_its_one_difference():
         'time_range': [1, 1]}})
     assert shipped('evolve_learned_low_mutation.yaml') == merge(core, {
         'mutation_probability': 0.03})
+    assert shipped('evolve_learned_repeat.yaml') == merge(
+        shipped('evolve_learned_one_step.yaml'), {'genome': {'idle': 'repeat',
+                                                             'idle_wait': None}})
     # Arm (n) keeps arm (l)'s ranking and waits but has a node set of its own.
     wait = shipped('evolve_learned_wait.yaml')
     assert core['selection'] == wait['selection'] and core['validation'] == wait['validation']

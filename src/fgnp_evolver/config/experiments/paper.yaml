@@ -60,6 +60,9 @@ arms:
   gnp_learned_one_step:      # (p) (n) with every processing node acting for 1 step, not 1
     kind: evolve             # to 5
     config: evolve_learned_one_step.yaml
+  gnp_learned_repeat:        # (q) (p) with a judgement-only cycle running the last
+    kind: evolve             # processing node again, not its command blind
+    config: evolve_learned_repeat.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
