@@ -195,7 +195,7 @@ def validate(document):
                           f"{document['idle_wait']!r}")
     if 'idle_wait' in document and document.get('idle', KEEP_COMMAND) != STOP:
         raise GenomeError('$.idle_wait', f'a wait needs idle: {STOP} (with idle: '
-                          f'{KEEP_COMMAND} the robot never stands still)')
+                          f'{KEEP_COMMAND} or {REPEAT_NODE} the robot never stands still)')
     resolve_models(document)
     return document
 

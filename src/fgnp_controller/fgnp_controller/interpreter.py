@@ -28,7 +28,8 @@ what it commands follows what it sees, where `keep` drives its last command blin
 any node has acted, the step keeps the first command, as with `keep`).
 
 The trace holds the id of the node active at each step (for a guard event, the judgement node
-where the chain stopped), and `visits` counts how often each node was entered.
+where the chain stopped; with `repeat`, the processing node that acted again: only
+`guard_events` counts those steps), and `visits` counts how often each node was entered.
 """
 
 import numpy as np

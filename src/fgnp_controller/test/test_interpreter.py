@@ -267,6 +267,9 @@ def test_a_bad_idle_is_refused_with_its_path():
     del document['idle']  # keep: the robot never stands still, so a wait means nothing
     with pytest.raises(genomes.GenomeError, match='idle_wait: a wait needs idle: stop'):
         genomes.validate(document)
+    document['idle'] = 'repeat'  # a cycle acts again: no standstill either
+    with pytest.raises(genomes.GenomeError, match='idle_wait: a wait needs idle: stop'):
+        genomes.validate(document)
 
 
 def test_command_is_speed_level_and_steering_times_gain_clamped():

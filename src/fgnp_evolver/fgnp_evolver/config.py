@@ -189,7 +189,7 @@ def read_config_document(path, _chain=()):
     its node set replacing the parent's, so an arm's config holds only what makes it that arm.
     """
     document = read_yaml_mapping(path)
-    if not isinstance(document, dict) or 'extends' not in document:
+    if 'extends' not in document:
         return document
     parent = document.pop('extends')
     if not isinstance(parent, str) or not _CONFIG_NAME.fullmatch(parent):
@@ -202,9 +202,10 @@ def read_config_document(path, _chain=()):
     chain = _chain + (os.path.realpath(path),)
     if os.path.realpath(parent_path) in chain:
         raise ConfigError(f'{path}: extends: {parent!r} leads back to this config (a cycle)')
-    base = read_config_document(parent_path, chain)
-    if not isinstance(base, dict):
-        raise ConfigError(f'{path}: extends: {parent!r} is not a mapping of settings')
+    try:
+        base = read_config_document(parent_path, chain)
+    except ConfigError as error:
+        raise ConfigError(f'{path}: extends: {error}') from None
     return overlay(base, document)
 
 

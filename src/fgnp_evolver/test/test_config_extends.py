@@ -66,3 +66,7 @@ def test_a_cycle_of_extends_is_refused(tmp_path, monkeypatch):
         load_config(str(tmp_path / 'a.yaml'))
     (tmp_path / 'b.yaml').write_text('extends: evolve.yaml\npopulation: 30\n')
     assert load_config(str(tmp_path / 'a.yaml'))['population'] == 20
+    for broken in ('[1, 2]\n', 'population: [\n'):  # not a mapping; not YAML
+        (tmp_path / 'b.yaml').write_text(broken)
+        with pytest.raises(ConfigError, match=r'a\.yaml: extends: .*b\.yaml'):
+            load_config(str(tmp_path / 'a.yaml'))
