@@ -177,7 +177,9 @@ def load_config(path=None):
     return validate(merged, path)
 
 
-_CONFIG_NAME = re.compile(r'[A-Za-z0-9_-][A-Za-z0-9_.-]*\.yaml')
+# The name of a shipped config file (an arm's `config`, `genome`, a config's `extends`).
+FILE_NAME_PATTERN = r'^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}\.yaml$'
+_CONFIG_NAME = re.compile(FILE_NAME_PATTERN)
 
 
 def read_config_document(path, _chain=()):

@@ -26,8 +26,9 @@ from fgnp_controller import genome as genomes
 from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atomic
 
 from . import baselines
-from .config import (ConfigError, default_config_path, load_config, merge, overlay, path_text,
-                     read_config_document, read_yaml_mapping, shipped_config_path)
+from .config import (ConfigError, default_config_path, FILE_NAME_PATTERN, load_config, merge,
+                     overlay, path_text, read_config_document, read_yaml_mapping,
+                     shipped_config_path)
 from .evaluation import episodes_for, EvaluationSettings, play_controller, TEST_STREAM
 from .evolution import chosen, evolve, expected_pick_mode, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
@@ -41,7 +42,7 @@ KINDS = ('evolve', 'fuzzy_rl_only', 'rules')
 
 
 _NAME = {'type': 'string', 'pattern': '^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$'}
-_FILE = {'type': 'string', 'pattern': r'^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}\.yaml$'}
+_FILE = {'type': 'string', 'pattern': FILE_NAME_PATTERN}
 _SEED = {'type': 'integer', 'minimum': 0, 'maximum': 2 ** 63 - 1}
 EXPERIMENT_SCHEMA = {
     'type': 'object', 'additionalProperties': False,
