@@ -9,8 +9,8 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
-	evolve-learned-one-step evolve-learned-repeat models sensitivity experiment test docs fuzz \
-	soak bench lint lock clean
+	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts models sensitivity \
+	experiment test docs fuzz soak bench lint lock clean
 
 all: build
 
@@ -53,10 +53,12 @@ evolve: build
 #                             step, not 1 to 5
 #   evolve-learned-repeat     arm (q): (p) with genome.idle: repeat (a judgement-only cycle
 #                             runs the last processing node again, not its command blind)
+#   evolve-learned-restarts   arm (r): (n) evolved again, at most 4 times, until the final
+#                             pick meets the bar on its pick episodes
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
 	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
-	evolve-learned-one-step evolve-learned-repeat
+	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \

@@ -15,7 +15,8 @@ import pytest
 
 EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
             'gnp_learned_field', 'gnp_learned_judged', 'gnp_learned_resampled',
-            'gnp_learned_stop', 'gnp_learned_wait', 'gnp_learned_standoff')
+            'gnp_learned_stop', 'gnp_learned_wait', 'gnp_learned_standoff', 'gnp_learned_core',
+            'gnp_learned_restarts')
 
 
 def tiny_config():
@@ -205,6 +206,28 @@ def test_the_stopping_arm_writes_its_idle_setting_into_best_json(results):
         for seed in (0, 1):
             best = genomes.load(where / 'results' / arm / f'seed_{seed}' / 'best.json')
             assert (best.get('idle'), best.get('idle_wait')) == (idle, wait)
+
+
+def test_the_restarts_arm_evolves_again_until_its_pick_meets_the_bar(results):
+    where, _ = results
+    for seed in (0, 1):
+        out = where / 'results' / 'gnp_learned_restarts' / f'seed_{seed}'
+        work = where / 'work' / 'gnp_learned_restarts' / f'seed_{seed}'
+        rows = list(csv.DictReader((out / 'restarts.csv').open()))
+        # 60-step episodes cannot reach 4,000: every one of the 4 evolutions runs.
+        assert [int(row['evolution']) for row in rows] == [0, 1, 2, 3]
+        assert rows[0]['seed'] == str(seed) and len({row['seed'] for row in rows}) == 4
+        assert [row['chosen'] for row in rows].count('True') == 1
+        chosen = next(row for row in rows if row['chosen'] == 'True')
+        assert (out / 'best.json').read_text() == \
+            (work / f"evolution_{chosen['evolution']}" / 'best.json').read_text()
+        summary = json.loads((out / 'held_out.json').read_text())
+        assert summary['evaluations'] == sum(int(row['evaluations']) for row in rows)
+        assert summary['pick']['pick_fitness'] == float(chosen['pick_fitness'])
+        # Evolution 0 is arm (n)'s run of the seed, file for file.
+        core = where / 'work' / 'gnp_learned_core' / f'seed_{seed}'
+        for name in ('best.json', 'pick.csv', 'elites/elite_1.json'):
+            assert (work / 'evolution_0' / name).read_text() == (core / name).read_text()
 
 
 def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):

@@ -135,6 +135,11 @@ SCHEMA = {
         'cluster': {'type': 'object', 'additionalProperties': False, 'properties': {
             'address': {'type': 'string', 'maxLength': 1000, 'default': ''},
             'workers': dict(_INT, minimum=1, maximum=1024, default=2)}},
+        # At most `runs` evolutions of the run, each from a new population and episodes of a
+        # restart seed derived from the run seed, until one's final pick meets the bar on its
+        # pick episodes (fgnp_evolver.restarts; 1: one evolution, Algorithm 2).
+        'restarts': {'type': 'object', 'additionalProperties': False, 'properties': {
+            'runs': dict(_INT, minimum=1, maximum=100, default=1)}},
         # gnp: Algorithm 2's operators on GNP genomes; cmaes: arm (e), CMA-ES over the
         # weights of a fixed network (fgnp_evolver.neuroevolution).
         'optimizer': {'enum': ['gnp', 'cmaes'], 'default': 'gnp'},
@@ -343,6 +348,10 @@ def validate(config, source='config'):
     if bool(selection.get('resample_top')) != bool(selection.get('resample_episodes')):
         raise ConfigError(f'{source}: selection.resample_top and resample_episodes: both are '
                           'above 0 (resampling) or neither is')
+    if config.get('restarts', {}).get('runs', 1) > 1 and \
+            not config.get('validation', {}).get('pick_episodes'):
+        raise ConfigError(f'{source}: restarts.runs: a restart follows a final pick that '
+                          'misses the bar, so it needs validation.pick_episodes above 0')
     wait = genome.get('idle_wait')
     if wait is not None and type(wait) is not int:  # the schema lets 30.0 through
         raise ConfigError(f'{source}: genome.idle_wait: a whole number of control steps, '

@@ -34,6 +34,7 @@ from .evolution import chosen, evolve, expected_pick_mode, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
                                  showcase_seed, summary_markdown)
 from .fitness import FitnessConfig, mean_score
+from .restarts import chosen_row, evolve_until_bar, write_restarts
 from .run_directory import (history_without_time, load_checkpoint, prepare,
                             RunDirectoryReporter)
 from .settings import RunSettings, TestMode
@@ -208,18 +209,22 @@ class Experiment:
                           f"protocol ({'picked in training mode' if 'pick' in done else 'no pick'}"
                           '), running it again')
         work = os.path.join(self.work, name, f'seed_{seed}')
-        state = None
-        if os.path.isfile(os.path.join(work, 'checkpoint.json')):
-            saved, state = load_checkpoint(work)
-            if saved.config != settings.config:
-                raise ConfigError(f'{work} was started with another config; remove it')
+        label = f'[{index}/{total}] {name} seed {seed}'
+        restarts = None
+        if settings.restarts.runs == 1:
+            state = self.evolve_in(work, settings, label, index, total)
         else:
-            prepare(work, force=True)
-        self.progress(f'[{index}/{total}] {name} seed {seed}: evolving '
-                      f'{settings.generations - (state.generation if state else 0)} '
-                      'generations')
-        state = evolve(settings, self.evaluator, state,
-                       [RunDirectoryReporter(work), RunProgress(self.progress, index, total)])
+            states = {}
+
+            def evolve_one(k, evolution):
+                states[k] = self.evolve_in(
+                    os.path.join(work, f'evolution_{k}'), evolution,
+                    f'{label}, evolution {k + 1} of at most {settings.restarts.runs}',
+                    index, total)
+                return states[k]
+            restarts = evolve_until_bar(settings, evolve_one)
+            k = chosen_row(restarts)['evolution']
+            state, work = states[k], os.path.join(work, f'evolution_{k}')
         best = read_json(os.path.join(work, 'best.json'))
         genome = genomes.without_provenance(best)
         episodes, held_out = held_out_settings(self.config, settings.fitness)
@@ -235,11 +240,31 @@ class Experiment:
                    'held_out': score_dict(score), 'held_out_episodes': len(episodes),
                    'evaluations': state.evaluations}
         os.makedirs(out, exist_ok=True)
+        if restarts is not None:
+            # The run's evaluations are every evolution's; restarts.csv says which it chose.
+            summary.update(restarts=restarts,
+                           evaluations=sum(row['evaluations'] for row in restarts))
+            write_restarts(os.path.join(out, 'restarts.csv'), restarts)
         write_text_atomic(os.path.join(out, 'history.csv'),
                           history_without_time(os.path.join(work, 'history.csv')))
         write_json_atomic(os.path.join(out, 'best.json'), best)
         write_json_atomic(summary_path, summary)  # last: it marks the run as done
         return summary
+
+    def evolve_in(self, work, settings, label, index, total):
+        """Evolve one evolution in `work` (or resume it, or read it when finished)."""
+        state = None
+        if os.path.isfile(os.path.join(work, 'checkpoint.json')):
+            saved, state = load_checkpoint(work)
+            if saved.config != settings.config:
+                raise ConfigError(f'{work} was started with another config; remove it')
+        else:
+            prepare(work, force=True)
+        self.progress(f'{label}: evolving '
+                      f'{settings.generations - (state.generation if state else 0)} '
+                      'generations')
+        return evolve(settings, self.evaluator, state,
+                      [RunDirectoryReporter(work), RunProgress(self.progress, index, total)])
 
     def run_fixed_arm(self, name, arm):
         """Play a fixed arm on the held-out episodes; return its summary."""

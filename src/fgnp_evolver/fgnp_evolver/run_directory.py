@@ -175,7 +175,7 @@ def _state_problem(fields, settings):
 RESUME_MAY_CHANGE = ('generations', 'backend', 'workers', 'ros', 'cluster')
 
 
-def _settled(config):
+def settled_config(config):
     # What a resume keeps: it may run longer, or elsewhere (commands.evolve.resolve).
     return {k: v for k, v in config.items() if k not in RESUME_MAY_CHANGE}
 
@@ -236,7 +236,7 @@ def load_checkpoint(directory):
     recorded = os.path.join(directory, 'config.yaml')
     if os.path.isfile(recorded):
         try:
-            if _settled(read_yaml_mapping(recorded)) != _settled(settings.config):
+            if settled_config(read_yaml_mapping(recorded)) != settled_config(settings.config):
                 raise RunDirectoryError(f"{path}: its config is not the run's {recorded} (one "
                                         'of them was edited): resume refused')
         except ConfigError as error:

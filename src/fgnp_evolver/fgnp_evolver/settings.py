@@ -131,6 +131,13 @@ class TestSettings:
 
 
 @dataclass(frozen=True)
+class Restarts:
+    """Evolutions of a run until one's final pick meets the bar (fgnp_evolver.restarts)."""
+
+    runs: int = _default('restarts', 'runs')  # at most this many; 1: one evolution
+
+
+@dataclass(frozen=True)
 class RosSettings:
     """The ros backend's worker pairs and time-outs (s)."""
 
@@ -180,6 +187,7 @@ class RunSettings:
     cluster: ClusterSettings
     optimizer: str
     cmaes: CmaesSettings
+    restarts: Restarts
 
     @classmethod
     def from_config(cls, config, source='config'):
@@ -196,6 +204,17 @@ class RunSettings:
             if 'validation' in config else None,
             test=TestSettings(**{k: test[k] for k in ('elites', 'episodes') if k in test},
                               mode=TestMode.from_mapping(test)))
+
+    def restart(self, index, seed):
+        """
+        Return the settings of evolution `index` of this run: one evolution with `seed`.
+
+        Its config is this one without `restarts` and with that seed, so evolution 0 of a run
+        whose seed is `seed` is the same run, file for file, as that run without restarts.
+        """
+        config = {key: value for key, value in self.config.items() if key != 'restarts'}
+        return RunSettings.from_config(dict(config, seed=seed),
+                                       f'evolution {index} of the run of seed {self.seed}')
 
     def changed(self, changes, source='config'):
         """Return the settings of this config with `changes` merged in (validated again)."""
@@ -239,7 +258,8 @@ def shared_settings(experiment):
 _SCALARS = ('mutation_probability', 'crossover_probability', 'backend', 'workers',
             'optimizer')
 _SECTIONS = {'selection': Selection, 'hill_climbing': HillClimbing, 'genome': GenomeSettings,
-             'ros': RosSettings, 'cluster': ClusterSettings, 'cmaes': CmaesSettings}
+             'ros': RosSettings, 'cluster': ClusterSettings, 'cmaes': CmaesSettings,
+             'restarts': Restarts}
 
 
 def _top_default(key):

@@ -51,3 +51,9 @@ arms:
   gnp_learned_standoff:
     kind: evolve
     config: evolve_learned_standoff.yaml
+  gnp_learned_core:
+    kind: evolve
+    config: evolve_learned_core.yaml
+  gnp_learned_restarts:
+    kind: evolve
+    config: evolve_learned_restarts.yaml

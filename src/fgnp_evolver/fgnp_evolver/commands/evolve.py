@@ -5,6 +5,12 @@ Reads `config/evolve.yaml` (the paper's settings) or `--config FILE`; single val
 overridden on the command line. Writes a run directory (see fgnp_evolver.run_directory), prints a
 progress bar (plain lines when not on a terminal), publishes `/evolver/stats` and
 `/evolver/best_genome`, and at the end tests the top elites on held-out episodes.
+
+A config with `restarts.runs` above 1 (fgnp_evolver.restarts) evolves up to that many times,
+each evolution a run directory of its own, `<out>/evolution_<k>`; `<out>` holds the whole
+config, restarts.csv (each evolution's pick against the bar, the one chosen), best.json (the
+chosen evolution's) and the test report of the chosen evolution on the run seed's held-out
+episodes. `--resume <out>` goes on with the evolution that was interrupted.
 """
 
 import argparse
@@ -13,13 +19,16 @@ import os
 import sys
 
 from fgnp_controller.genome import GenomeError, without_provenance
+from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atomic
+import yaml
 
-from ..config import ConfigError, load_config, merge
+from ..config import ConfigError, load_config, merge, read_yaml_mapping
 from ..evaluation import BackendError
 from ..evolution import evolve, held_out_test
+from ..restarts import chosen_row, evolve_until_bar, write_restarts
 from ..run_directory import (best_genome, load_checkpoint, prepare, ProgressReporter,
                              RESUME_MAY_CHANGE, RunDirectoryError, RunDirectoryReporter,
-                             write_failure, write_test_report)
+                             settled_config, write_failure, write_test_report)
 from ..settings import RunSettings
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
@@ -60,15 +69,66 @@ def resolve(args):
     if args.cluster_address is not None:
         overrides['cluster'] = {'address': args.cluster_address}
     if args.resume:
-        settings, state = load_checkpoint(args.resume)
         # A resumed run keeps its config; it may only run longer, or elsewhere.
         allowed = {k: v for k, v in overrides.items() if k in RESUME_MAY_CHANGE}
+        restarts = restarts_config(args.resume)
+        if restarts is not None:  # its evolutions resume one by one (evolve_restarts)
+            return restarts.changed(allowed, 'the resumed config'), None, args.resume
+        settings, state = load_checkpoint(args.resume)
         return settings.changed(allowed, 'the resumed config'), state, args.resume
     settings = RunSettings.from_config(merge(load_config(args.config), overrides), 'the config')
     out = args.out or os.path.join(
         'runs', datetime.datetime.now().strftime('%Y%m%d-%H%M%S'))
     prepare(out, args.force)
     return settings, None, out
+
+
+def restarts_config(directory):
+    """Return the settings of a run with restarts in `directory`, else None (one evolution)."""
+    path = os.path.join(directory, 'config.yaml')
+    if os.path.isfile(os.path.join(directory, 'checkpoint.json')) or not os.path.isfile(path):
+        return None
+    settings = RunSettings.from_config(read_yaml_mapping(path), path)
+    return settings if settings.restarts.runs > 1 else None
+
+
+def evolve_restarts(settings, evaluator, out, reporters):
+    """
+    Evolve until a final pick meets the bar (fgnp_evolver.restarts), each in its directory.
+
+    Returns the chosen evolution's (settings, state, directory); writes `out`'s config.yaml
+    first (what --resume reads) and restarts.csv last.
+    """
+    write_text_atomic(os.path.join(out, 'config.yaml'),
+                      yaml.safe_dump(settings.config, sort_keys=False))
+    evolved = {}
+
+    def evolve_one(k, evolution):
+        directory = os.path.join(out, f'evolution_{k}')
+        state = None
+        if os.path.isfile(os.path.join(directory, 'checkpoint.json')):
+            saved, state = load_checkpoint(directory)
+            if settled_config(saved.config) != settled_config(evolution.config):
+                raise RunDirectoryError(f"{directory}: its config is not the run's evolution "
+                                        f'{k} (one of them was edited): resume refused')
+        else:
+            prepare(directory, force=True)
+        print(f'evolution {k + 1} of at most {settings.restarts.runs} (seed {evolution.seed}): '
+              f'{directory}', file=sys.stderr, flush=True)
+        state = evolve(evolution, evaluator, state,
+                       [RunDirectoryReporter(directory), *reporters])
+        evolved[k] = (evolution, state, directory)
+        return state
+
+    rows = evolve_until_bar(settings, evolve_one)
+    write_restarts(os.path.join(out, 'restarts.csv'), rows)
+    row = chosen_row(rows)
+    print(f"chosen: evolution {row['evolution'] + 1} of {len(rows)} (pick "
+          f"{row['pick_fitness']:.1f}, {row['pick_wall_contacts']} wall-contact steps, "
+          f"{row['pick_mean_distance']:.3f} m: "
+          f"{'meets the bar' if row['meets_bar'] else 'no evolution met the bar'})",
+          file=sys.stderr, flush=True)
+    return evolved[row['evolution']]
 
 
 def make_evaluator(settings, args, node):
@@ -117,11 +177,20 @@ def main(argv=None):
             rclpy.init(args=argv)
             node = EvolverNode()
         evaluator = make_evaluator(settings, args, node)
-        reporters = [RunDirectoryReporter(out), ProgressReporter()]
+        reporters = [ProgressReporter()]
         if node is not None:
             reporters.append(StatsReporter(node))
-        state = evolve(settings, evaluator, state, reporters)
-        rows = held_out_test(settings, state, evaluator)
+        if settings.restarts.runs > 1:
+            # The held-out test plays the run seed's episodes whichever evolution is chosen.
+            run_seed = settings.restart(0, settings.seed)
+            settings, state, chosen_directory = evolve_restarts(settings, evaluator, out,
+                                                                reporters)
+            write_json_atomic(os.path.join(out, 'best.json'),
+                              read_json(os.path.join(chosen_directory, 'best.json')))
+            rows = held_out_test(run_seed, state, evaluator)
+        else:
+            state = evolve(settings, evaluator, state, [RunDirectoryReporter(out), *reporters])
+            rows = held_out_test(settings, state, evaluator)
         if rows:
             table = write_test_report(out, rows)
             episodes = rows[0]['test_episodes']

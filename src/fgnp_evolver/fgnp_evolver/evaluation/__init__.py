@@ -18,7 +18,9 @@ import numpy as np
 
 from ..fitness import FitnessConfig, mean_score, score_episode
 
+# The seed streams of a run: its episodes, its GA's draws, and its restarts' seeds.
 TRAIN_STREAM, TEST_STREAM, GA_STREAM, VALIDATION_STREAM, RESAMPLE_STREAM = 1, 2, 3, 4, 5
+RESTART_STREAM = 6
 
 
 class Episode(NamedTuple):
