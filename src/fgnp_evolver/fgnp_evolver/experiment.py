@@ -34,9 +34,9 @@ from .evolution import chosen, evolve, expected_pick_mode, Reporter, score_dict
 from .experiment_summary import (aggregate, convergence_generation, mean_generation_best,
                                  showcase_seed, summary_markdown)
 from .fitness import FitnessConfig, mean_score
-from .restarts import chosen_row, evolve_until_bar, write_restarts
-from .run_directory import (history_without_time, load_checkpoint, prepare,
-                            RunDirectoryReporter)
+from .restarts import (chosen_row, evolution_directory, evolve_until_bar,
+                       remove_later_evolutions, write_restarts)
+from .run_directory import history_without_time, RunDirectoryReporter, start_or_resume
 from .settings import RunSettings, TestMode
 
 KINDS = ('evolve', 'fuzzy_rl_only', 'rules')
@@ -212,19 +212,22 @@ class Experiment:
         label = f'[{index}/{total}] {name} seed {seed}'
         restarts = None
         if settings.restarts.runs == 1:
+            # `restarts: {runs: 1}` written out is the run without restarts, config and all.
+            settings = settings.restart(0, seed)
             state = self.evolve_in(work, settings, label, index, total)
         else:
             states = {}
 
             def evolve_one(k, evolution):
                 states[k] = self.evolve_in(
-                    os.path.join(work, f'evolution_{k}'), evolution,
-                    f'{label}, evolution {k + 1} of at most {settings.restarts.runs}',
+                    evolution_directory(work, k), evolution,
+                    f'{label}, evolution {k} ({k + 1} of at most {settings.restarts.runs})',
                     index, total)
                 return states[k]
             restarts = evolve_until_bar(settings, evolve_one)
+            remove_later_evolutions(work, len(restarts))
             k = chosen_row(restarts)['evolution']
-            state, work = states[k], os.path.join(work, f'evolution_{k}')
+            state, work = states[k], evolution_directory(work, k)
         best = read_json(os.path.join(work, 'best.json'))
         genome = genomes.without_provenance(best)
         episodes, held_out = held_out_settings(self.config, settings.fitness)
@@ -253,13 +256,8 @@ class Experiment:
 
     def evolve_in(self, work, settings, label, index, total):
         """Evolve one evolution in `work` (or resume it, or read it when finished)."""
-        state = None
-        if os.path.isfile(os.path.join(work, 'checkpoint.json')):
-            saved, state = load_checkpoint(work)
-            if saved.config != settings.config:
-                raise ConfigError(f'{work} was started with another config; remove it')
-        else:
-            prepare(work, force=True)
+        # An experiment's run goes on only with its own config, to the letter.
+        state = start_or_resume(work, settings, may_change=())
         self.progress(f'{label}: evolving '
                       f'{settings.generations - (state.generation if state else 0)} '
                       'generations')

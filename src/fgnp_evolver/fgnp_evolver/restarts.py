@@ -20,6 +20,9 @@ evolved again, as restart strategies do, instead of handing on a controller know
 
 import csv
 import io
+import os
+import re
+import shutil
 
 from fgnp_controller.jsonio import write_text_atomic
 import numpy as np
@@ -28,6 +31,7 @@ from .evaluation import RESTART_STREAM
 from .evolution import chosen
 from .experiment_summary import meets_bar
 
+_EVOLUTION = re.compile(r'evolution_([0-9]+)')
 RESTART_FIELDS = ('evolution', 'seed', 'pick_fitness', 'pick_wall_contacts',
                   'pick_mean_distance', 'meets_bar', 'evaluations', 'chosen')
 
@@ -97,3 +101,24 @@ def restarts_csv(rows):
 def write_restarts(path, rows):
     """Write restarts.csv atomically."""
     write_text_atomic(path, restarts_csv(rows))
+
+
+def evolution_directory(directory, index):
+    """Return the run directory of evolution `index` of the run in `directory`."""
+    return os.path.join(directory, f'evolution_{index}')
+
+
+def remove_later_evolutions(directory, count):
+    """
+    Remove the directories of evolutions `count` and later of the run in `directory`.
+
+    A run resumed with more generations can meet the bar in an earlier evolution than
+    before, and a run started again with --force starts from evolution 0: the directories
+    of evolutions it no longer has would be taken for its own.
+    """
+    if not os.path.isdir(directory):
+        return
+    for name in os.listdir(directory):
+        match = _EVOLUTION.fullmatch(name)
+        if match and int(match.group(1)) >= count:
+            shutil.rmtree(os.path.join(directory, name))

@@ -175,9 +175,27 @@ def _state_problem(fields, settings):
 RESUME_MAY_CHANGE = ('generations', 'backend', 'workers', 'ros', 'cluster')
 
 
-def settled_config(config):
-    # What a resume keeps: it may run longer, or elsewhere (commands.evolve.resolve).
-    return {k: v for k, v in config.items() if k not in RESUME_MAY_CHANGE}
+def settled_config(config, may_change=RESUME_MAY_CHANGE):
+    """Return what a resume keeps of a config: all but what it may change."""
+    # By default it may run longer, or elsewhere (commands.evolve.resolve).
+    return {k: v for k, v in config.items() if k not in may_change}
+
+
+def start_or_resume(directory, settings, may_change=RESUME_MAY_CHANGE):
+    """
+    Return the state to go on from in run directory `directory`, or None for a fresh run.
+
+    A checkpoint there is resumed when its config is `settings`' but for the keys in
+    `may_change`, else refused (RunDirectoryError); without one the directory is prepared.
+    """
+    if not os.path.isfile(os.path.join(directory, 'checkpoint.json')):
+        prepare(directory, force=True)
+        return None
+    saved, state = load_checkpoint(directory)
+    if settled_config(saved.config, may_change) != settled_config(settings.config, may_change):
+        raise RunDirectoryError(f'{directory} was started with another config (one of them '
+                                'was edited): remove it, or resume it with its own')
+    return state
 
 
 def _layout(genome):

@@ -46,6 +46,8 @@ def test_evolution_0_is_the_run_without_restarts_config_for_config():
     assert with_restarts.restarts.runs == 3 and plain.restarts.runs == 1
     first = with_restarts.restart(0, 11)
     assert first.config == plain.config and first.restarts.runs == 1
+    # `restarts: {runs: 1}` written out is the run without restarts too.
+    assert settings(restarts={'runs': 1}).restart(0, 11).config == plain.config
     later = with_restarts.restart(2, restart_seed(11, 2))
     assert later.seed == restart_seed(11, 2)
     assert dict(later.config, seed=11) == plain.config
@@ -95,31 +97,52 @@ def evolve(*args, cwd):
 def test_the_command_evolves_again_in_directories_of_their_own_and_resumes(tmp_path):
     import yaml
     config = tmp_path / 'small.yaml'
-    config.write_text(yaml.safe_dump(dict(SMALL, restarts={'runs': 2})))
+    # Seed 12: evolution 1 is chosen, so the held-out episodes of the run seed and of the
+    # chosen evolution differ.
+    config.write_text(yaml.safe_dump(dict(SMALL, seed=12, restarts={'runs': 2})))
     run = tmp_path / 'run'
     done = evolve('--config', str(config), '--generations', '1', '--out', str(run),
                   cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    assert 'evolution 2 of at most 2' in done.stderr  # 60 steps cannot reach the bar
+    assert 'evolution 1 (2 of at most 2' in done.stderr  # 60 steps cannot reach the bar
     resumed = evolve('--resume', str(run), '--generations', '2', cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr
     whole = tmp_path / 'whole'
     done = evolve('--config', str(config), '--out', str(whole), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     rows = list(csv.DictReader((whole / 'restarts.csv').open()))
-    assert [row['seed'] for row in rows] == ['11', str(restart_seed(11, 1))]
-    assert [row['chosen'] for row in rows].count('True') == 1
-    chosen = next(row for row in rows if row['chosen'] == 'True')['evolution']
+    assert [row['seed'] for row in rows] == ['12', str(restart_seed(12, 1))]
+    assert [row['chosen'] for row in rows] == ['False', 'True']
+    chosen = 1
     assert (whole / 'best.json').read_text() == \
         (whole / f'evolution_{chosen}' / 'best.json').read_text()
-    assert json.loads((whole / 'test_report.json').read_text())['elites']
+    # The test report plays the run seed's held-out episodes, whichever evolution won.
+    from fgnp_controller.genome import without_provenance
+    from fgnp_evolver.evaluation.local import LocalEvaluator
+    from fgnp_evolver.evolution import held_out_episodes
+    report = json.loads((whole / 'test_report.json').read_text())['elites']
+    tested = settings(seed=12, restarts={'runs': 2})
+    with LocalEvaluator(1) as evaluator:
+        score = evaluator.evaluate(
+            [without_provenance(json.loads((whole / 'best.json').read_text()))],
+            held_out_episodes(tested), tested.evaluation(test=True))[0]
+    assert report[0]['rank'] == 'best' and report[0]['fitness'] == score.fitness
     # Resumed to 2 generations, the run is the one that ran 2 at once.
     assert (run / 'restarts.csv').read_text() == (whole / 'restarts.csv').read_text()
     assert (run / 'best.json').read_text() == (whole / 'best.json').read_text()
     # Evolution 0 is the run without restarts, file for file.
     plain_config = tmp_path / 'plain.yaml'
-    plain_config.write_text(yaml.safe_dump(SMALL))
+    plain_config.write_text(yaml.safe_dump(dict(SMALL, seed=12)))
     plain = tmp_path / 'plain'
     done = evolve('--config', str(plain_config), '--out', str(plain), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     assert (plain / 'best.json').read_text() == (whole / 'evolution_0' / 'best.json').read_text()
+    # --force starts the run again from evolution 0: nothing of the old run is resumed.
+    (whole / 'evolution_7').mkdir()
+    again = evolve('--config', str(config), '--seed', '13', '--out', str(whole), '--force',
+                   cwd=tmp_path)
+    assert again.returncode == 0, again.stderr
+    assert 'resuming' not in again.stderr
+    rows = list(csv.DictReader((whole / 'restarts.csv').open()))
+    assert [row['seed'] for row in rows] == ['13', str(restart_seed(13, 1))]
+    assert sorted(p.name for p in whole.glob('evolution_*')) == ['evolution_0', 'evolution_1']

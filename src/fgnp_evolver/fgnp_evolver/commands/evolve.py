@@ -19,16 +19,17 @@ import os
 import sys
 
 from fgnp_controller.genome import GenomeError, without_provenance
-from fgnp_controller.jsonio import read_json, write_json_atomic, write_text_atomic
+from fgnp_controller.jsonio import write_json_atomic, write_text_atomic
 import yaml
 
 from ..config import ConfigError, load_config, merge, read_yaml_mapping
 from ..evaluation import BackendError
 from ..evolution import evolve, held_out_test
-from ..restarts import chosen_row, evolve_until_bar, write_restarts
+from ..restarts import (chosen_row, evolution_directory, evolve_until_bar,
+                        remove_later_evolutions, write_restarts)
 from ..run_directory import (best_genome, load_checkpoint, prepare, ProgressReporter,
                              RESUME_MAY_CHANGE, RunDirectoryError, RunDirectoryReporter,
-                             settled_config, write_failure, write_test_report)
+                             start_or_resume, write_failure, write_test_report)
 from ..settings import RunSettings
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
@@ -92,43 +93,48 @@ def restarts_config(directory):
     return settings if settings.restarts.runs > 1 else None
 
 
-def evolve_restarts(settings, evaluator, out, reporters):
+def evolve_restarts(settings, evaluator, out, reporters, fresh):
     """
     Evolve until a final pick meets the bar (fgnp_evolver.restarts), each in its directory.
 
     Returns the chosen evolution's (settings, state, directory); writes `out`'s config.yaml
-    first (what --resume reads) and restarts.csv last.
+    first (what --resume reads) and restarts.csv last. A `fresh` run (not a resume) removes
+    the evolutions a run overwritten with --force left.
     """
+    if fresh:
+        remove_later_evolutions(out, 0)
     write_text_atomic(os.path.join(out, 'config.yaml'),
                       yaml.safe_dump(settings.config, sort_keys=False))
     evolved = {}
 
     def evolve_one(k, evolution):
-        directory = os.path.join(out, f'evolution_{k}')
-        state = None
-        if os.path.isfile(os.path.join(directory, 'checkpoint.json')):
-            saved, state = load_checkpoint(directory)
-            if settled_config(saved.config) != settled_config(evolution.config):
-                raise RunDirectoryError(f"{directory}: its config is not the run's evolution "
-                                        f'{k} (one of them was edited): resume refused')
-        else:
-            prepare(directory, force=True)
-        print(f'evolution {k + 1} of at most {settings.restarts.runs} (seed {evolution.seed}): '
-              f'{directory}', file=sys.stderr, flush=True)
+        directory = evolution_directory(out, k)
+        state = start_or_resume(directory, evolution)
+        print(f'evolution {k} ({k + 1} of at most {settings.restarts.runs}, seed '
+              f'{evolution.seed}): {directory}', file=sys.stderr, flush=True)
         state = evolve(evolution, evaluator, state,
                        [RunDirectoryReporter(directory), *reporters])
         evolved[k] = (evolution, state, directory)
         return state
 
     rows = evolve_until_bar(settings, evolve_one)
+    remove_later_evolutions(out, len(rows))
     write_restarts(os.path.join(out, 'restarts.csv'), rows)
     row = chosen_row(rows)
-    print(f"chosen: evolution {row['evolution'] + 1} of {len(rows)} (pick "
+    print(f"chosen: evolution {row['evolution']} of the {len(rows)} evolved (pick "
           f"{row['pick_fitness']:.1f}, {row['pick_wall_contacts']} wall-contact steps, "
           f"{row['pick_mean_distance']:.3f} m: "
           f"{'meets the bar' if row['meets_bar'] else 'no evolution met the bar'})",
           file=sys.stderr, flush=True)
     return evolved[row['evolution']]
+
+
+def resumable(out):
+    """Return whether the run directory `out` holds a checkpoint to resume from."""
+    return bool(out) and (os.path.isfile(os.path.join(out, 'checkpoint.json')) or any(
+        os.path.isfile(os.path.join(out, name, 'checkpoint.json'))
+        for name in (os.listdir(out) if os.path.isdir(out) else ())
+        if name.startswith('evolution_')))
 
 
 def make_evaluator(settings, args, node):
@@ -180,17 +186,17 @@ def main(argv=None):
         reporters = [ProgressReporter()]
         if node is not None:
             reporters.append(StatsReporter(node))
+        # The held-out test (and --record-best) plays the run seed's episodes, whichever
+        # evolution a run with restarts chooses; `restarts: {runs: 1}` is the run without.
+        tested = settings.restart(0, settings.seed)
         if settings.restarts.runs > 1:
-            # The held-out test plays the run seed's episodes whichever evolution is chosen.
-            run_seed = settings.restart(0, settings.seed)
-            settings, state, chosen_directory = evolve_restarts(settings, evaluator, out,
-                                                                reporters)
-            write_json_atomic(os.path.join(out, 'best.json'),
-                              read_json(os.path.join(chosen_directory, 'best.json')))
-            rows = held_out_test(run_seed, state, evaluator)
+            settings, state, _ = evolve_restarts(settings, evaluator, out, reporters,
+                                                 fresh=not args.resume)
+            write_json_atomic(os.path.join(out, 'best.json'), best_genome(settings, state))
         else:
+            settings = tested
             state = evolve(settings, evaluator, state, [RunDirectoryReporter(out), *reporters])
-            rows = held_out_test(settings, state, evaluator)
+        rows = held_out_test(tested, state, evaluator)
         if rows:
             table = write_test_report(out, rows)
             episodes = rows[0]['test_episodes']
@@ -199,7 +205,7 @@ def main(argv=None):
                   f'\n{table}')
         best = best_genome(settings, state)
         if args.record_best:
-            record_best(settings, best, args.record_best)
+            record_best(tested, best, args.record_best)
         path = os.path.join(out, 'best.json')
         print(f"\nbest.json: {path} (training fitness {best['provenance']['fitness']:.1f}, "
               f"validation {best['provenance']['validation_fitness']:.1f}, "
@@ -213,9 +219,7 @@ def main(argv=None):
         print(f'error: {error}', file=sys.stderr)
         return 2
     except OSError as error:  # disk full, a file-size limit, no permission, mid-run
-        resumable = out if out and os.path.isfile(os.path.join(out, 'checkpoint.json')) \
-            else None
-        print(write_failure(error, resumable), file=sys.stderr)
+        print(write_failure(error, out if resumable(out) else None), file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         if out:

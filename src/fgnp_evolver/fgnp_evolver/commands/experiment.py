@@ -19,7 +19,7 @@ from ..config import ConfigError
 from ..evaluation.local import LocalEvaluator
 from ..experiment import __doc__ as EXPERIMENT_DOC, Experiment, load_experiment
 from ..experiment_summary import summary_markdown
-from ..run_directory import write_failure
+from ..run_directory import RunDirectoryError, write_failure
 from ..settings import shared_settings
 from ..signals import interrupt_on_sigterm, INTERRUPTED
 
@@ -47,7 +47,7 @@ def main(argv=None):
         with LocalEvaluator(workers) as evaluator:
             summary = Experiment(config, results, work, evaluator,
                                  progress=lambda line: print(line, flush=True)).run()
-    except (ConfigError, genomes.GenomeError) as error:
+    except (ConfigError, genomes.GenomeError, RunDirectoryError) as error:
         print(f'error: {error}', file=sys.stderr)
         return 2
     except OSError as error:  # a file it names that cannot be read, or disk full mid-run
