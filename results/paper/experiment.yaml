@@ -44,6 +44,9 @@ arms:
   gnp_learned_wait:
     kind: evolve
     config: evolve_learned_wait.yaml
+  gnp_learned_core:
+    kind: evolve
+    config: evolve_learned_core.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
