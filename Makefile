@@ -10,7 +10,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts models sensitivity \
-	experiment test docs fuzz soak bench lint lock clean
+	exploration experiment test docs fuzz soak bench lint lock clean
 
 all: build
 
@@ -78,6 +78,12 @@ models: build
 sensitivity: build
 	@$(ENV) && ros2 run fgnp_evolver sensitivity \
 		--config src/fgnp_evolver/config/experiments/sensitivity.yaml $(ARGS)
+
+# Where the held-out test's rare wall contacts come from: the main job's and arms (k), (l) and
+# (n)'s runs on the held-out episodes with and without exploration, into results/exploration.
+exploration: build
+	@$(ENV) && ros2 run fgnp_evolver sensitivity \
+		--config src/fgnp_evolver/config/experiments/exploration.yaml $(ARGS)
 
 # The committed results: every arm and seed of config/experiments/paper.yaml into
 # results/paper (resumable: run it again after an interruption).

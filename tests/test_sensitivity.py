@@ -24,14 +24,20 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
     assert result.returncode == 0, result.stderr
     document = json.loads((tmp_path / 'out' / 'sensitivity.json').read_text())
     cells = {(row['variant'], row['controller']) for row in document['rows']}
-    assert cells == {(v, c) for v in ('default', 'grip_30')
+    assert cells == {(v, c) for v in ('default', 'grip_30', 'no_exploration')
                      for c in ('example', 'fuzzy_rl_only', 'rules')}
     # The grip changes the physics: some controller scores differently in the two worlds.
     fitness = {(row['variant'], row['controller']): row['fitness'] for row in document['rows']}
     assert any(fitness[('default', c)] != fitness[('grip_30', c)]
                for c in ('example', 'fuzzy_rl_only', 'rules'))
+    # A test-mode variant changes the GNP controllers' exploration, not the world: the rules
+    # (which never explore) score the same, and some explorer scores differently.
+    assert fitness[('default', 'rules')] == fitness[('no_exploration', 'rules')]
+    assert any(fitness[('default', c)] != fitness[('no_exploration', c)]
+               for c in ('example', 'fuzzy_rl_only'))
     table = (tmp_path / 'out' / 'sensitivity.md').read_text()
     assert '| grip_30 | max_acceleration = 30.0 |' in table
+    assert '| no_exploration | the default world; test mode epsilon = 0.0 |' in table
     assert '## Fitness' in table and '## Wall-contact steps' in table
     # The same config gives the same files (no wall-clock time in them).
     again = sensitivity(shipped('sensitivity_tiny.yaml'), tmp_path / 'again', tmp_path)
@@ -49,6 +55,10 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
      'variants: {d: {gravity: 3}}\n', "unknown setting 'gravity'"),
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
      'variants: {d: {max_acceleration: .nan}}\n', 'max_acceleration'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {epsilon: 2}}\n', 'variants.d.epsilon must be a number in [0, 1]'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {learn: maybe}}\n', 'variants.d.learn must be true or false'),
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\n'
      'controllers: {g: {kind: arm, arm: nope, results: nowhere}}\nvariants: {d: {}}\n',
      'no finished run'),
@@ -60,3 +70,14 @@ def test_bad_configs_get_one_line(tmp_path, text, words):
     assert result.returncode == 2
     assert words in result.stderr and 'Traceback' not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize('name', ['sensitivity.yaml', 'exploration.yaml'])
+def test_the_shipped_configs_resolve_against_the_committed_results(name):
+    from fgnp_evolver.sensitivity import load_sensitivity, resolve_controllers
+    repository = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    config = load_sensitivity(shipped(name))
+    controllers = resolve_controllers(config, repository)
+    assert set(controllers) == set(config['controllers'])
+    # Every GNP controller is a genome read from a committed file (the rules are code).
+    assert all(genome is not None for n, (genome, _) in controllers.items() if n != 'rules')

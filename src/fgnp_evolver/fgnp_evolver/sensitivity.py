@@ -14,7 +14,9 @@ with the speed rule (`fuzzy_rl_only`), the shadowing rules of arm (d) (`rules`),
 genome file (`genome: <path>`), such as an arm's best.json; `arm: <name>` takes the arm's
 best held-out run without a wall contact from an experiment's results directory. GNP
 controllers play in the test mode of the config's `episodes` (epsilon-greedy, learning
-online), as the experiment's held-out test does. No file holds a wall-clock time.
+online), as the experiment's held-out test does; a variant may set the test mode's `learn`
+or `epsilon` too (the controller's setting, not the world's), so one table also shows what
+exploration and online learning do. No file holds a wall-clock time.
 """
 
 import copy
@@ -38,6 +40,7 @@ FIGURES = (('fitness', 'fitness', '{:.0f}'), ('wall_contacts', 'wall-contact ste
            ('mean_distance', 'mean distance to the ball (m)', '{:.3f}'))
 MAX_EPISODES = 10000
 MAX_VARIANTS = 200
+MODE_KEYS = ('learn', 'epsilon')  # a variant's test-mode settings; the rest is its world
 
 
 def _positive_int(value, limit):
@@ -59,12 +62,9 @@ def load_sensitivity(path):
     for key, limit in (('count', MAX_EPISODES), ('steps', 100000)):
         if not _positive_int(episodes.get(key), limit):
             raise ConfigError(f'{path}: episodes.{key} must be an integer in [1, {limit}]')
-    epsilon = episodes.get('epsilon', TestMode.epsilon)
-    if isinstance(epsilon, bool) or not isinstance(epsilon, (int, float)) or \
-            not 0.0 <= epsilon <= 1.0:
-        raise ConfigError(f'{path}: episodes.epsilon must be a number in [0, 1]')
-    if not isinstance(episodes.get('learn', TestMode.learn), bool):
-        raise ConfigError(f'{path}: episodes.learn must be true or false')
+    problem = _mode_problem(episodes)
+    if problem:
+        raise ConfigError(f'{path}: episodes.{problem}')
     controllers = config['controllers']
     if not isinstance(controllers, dict) or not controllers:
         raise ConfigError(f'{path}: controllers must name at least one controller')
@@ -83,11 +83,32 @@ def load_sensitivity(path):
         raise ConfigError(f'{path}: variants must name 1 to {MAX_VARIANTS} world variants')
     for name, world in variants.items():
         if not isinstance(world, dict):
-            raise ConfigError(f'{path}: variants.{name} must be a mapping of world settings')
-        problem = world_problem(world)
+            raise ConfigError(f'{path}: variants.{name} must be a mapping of world settings '
+                              'and test-mode settings (learn, epsilon)')
+        problem = _mode_problem(world)
+        if problem:
+            raise ConfigError(f'{path}: variants.{name}.{problem}')
+        problem = world_problem(_split_variant(world)[1])
         if problem:
             raise ConfigError(f'{path}: variants.{name}: {problem}')
     return config
+
+
+def _mode_problem(mapping):
+    # Why a mapping's test-mode settings (learn, epsilon) are not valid, or None.
+    epsilon = mapping.get('epsilon', TestMode.epsilon)
+    if isinstance(epsilon, bool) or not isinstance(epsilon, (int, float)) or \
+            not 0.0 <= epsilon <= 1.0:
+        return 'epsilon must be a number in [0, 1]'
+    if not isinstance(mapping.get('learn', TestMode.learn), bool):
+        return 'learn must be true or false'
+    return None
+
+
+def _split_variant(variant):
+    # A variant's (test-mode settings, world settings).
+    return ({key: value for key, value in variant.items() if key in MODE_KEYS},
+            {key: value for key, value in variant.items() if key not in MODE_KEYS})
 
 
 def _arm_genome(results, arm):
@@ -142,8 +163,9 @@ def run(config, evaluator, results, base=None, progress=print):
                             episodes_config['steps'])
     controllers = resolve_controllers(config, base)
     rows = []
-    for index, (variant, world) in enumerate(config['variants'].items(), start=1):
-        mode = TestMode.from_mapping(episodes_config)
+    for index, (variant, settings_of_variant) in enumerate(config['variants'].items(), start=1):
+        test_mode, world = _split_variant(settings_of_variant)
+        mode = TestMode.from_mapping({**episodes_config, **test_mode})
         settings = EvaluationSettings(world=dict(world), learn=mode.learn,
                                       epsilon=float(mode.epsilon))
         names = [name for name, (genome, _) in controllers.items() if genome is not None]
@@ -167,10 +189,12 @@ def run(config, evaluator, results, base=None, progress=print):
     return document
 
 
-def _setting(world):
-    if not world:
-        return 'the default world'
-    return ', '.join(f'{key} = {value}' for key, value in world.items())
+def _setting(variant):
+    test_mode, world = _split_variant(variant)
+    text = ', '.join(f'{key} = {value}' for key, value in world.items()) or 'the default world'
+    if test_mode:
+        text += '; test mode ' + ', '.join(f'{key} = {value}' for key, value in test_mode.items())
+    return text
 
 
 def markdown(document):
@@ -182,8 +206,9 @@ def markdown(document):
     lines = [f"# Sensitivity to the world: {document['name']}", '',
              f"{episodes['count']} episodes of {episodes['steps']} steps per cell (seed "
              f"{episodes['seed']}), the same in every variant; GNP controllers in test mode "
-             f'(learning online: {mode.learn}, epsilon {mode.epsilon}). Wall-contact steps '
-             'are summed over the episodes, the other figures are means per episode.', '',
+             f'(learning online: {mode.learn}, epsilon {mode.epsilon}) unless a variant sets '
+             'learn or epsilon. Wall-contact steps are summed over the episodes, the other '
+             'figures are means per episode.', '',
              '## Controllers', '']
     lines += [f'- `{name}`: {description}' for name, description in
               document['controllers'].items()]

@@ -1,4 +1,5 @@
-# A tiny sensitivity run for the tests: two variants, the fixed controllers, few steps.
+# A tiny sensitivity run for the tests: a world variant, a test-mode variant, the fixed
+# controllers, few steps.
 name: sensitivity_tiny
 episodes: {seed: 3, count: 2, steps: 60, learn: true, epsilon: 0.05}
 controllers:
@@ -8,3 +9,4 @@ controllers:
 variants:
   default: {}
   grip_30: {max_acceleration: 30.0}
+  no_exploration: {epsilon: 0.0}
