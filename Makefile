@@ -10,7 +10,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts models sensitivity \
-	exploration experiment test docs fuzz soak bench lint lock clean
+	exploration long-test experiment test docs fuzz soak bench lint lock clean
 
 all: build
 
@@ -84,6 +84,12 @@ sensitivity: build
 exploration: build
 	@$(ENV) && ros2 run fgnp_evolver sensitivity \
 		--config src/fgnp_evolver/config/experiments/exploration.yaml $(ARGS)
+
+# How often the runs at the bar touch a wall: 1,000 further episodes each, into
+# results/long_test.
+long-test: build
+	@$(ENV) && ros2 run fgnp_evolver sensitivity \
+		--config src/fgnp_evolver/config/experiments/long_test.yaml $(ARGS)
 
 # The committed results: every arm and seed of config/experiments/paper.yaml into
 # results/paper (resumable: run it again after an interruption).

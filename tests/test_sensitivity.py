@@ -72,7 +72,7 @@ def test_bad_configs_get_one_line(tmp_path, text, words):
     assert len(result.stderr.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize('name', ['sensitivity.yaml', 'exploration.yaml'])
+@pytest.mark.parametrize('name', ['sensitivity.yaml', 'exploration.yaml', 'long_test.yaml'])
 def test_the_shipped_configs_resolve_against_the_committed_results(name):
     from fgnp_evolver.sensitivity import load_sensitivity, resolve_controllers
     repository = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

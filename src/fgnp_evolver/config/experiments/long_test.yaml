@@ -1,0 +1,32 @@
+# How reliable "meets the bar" is: the rules, the main job's five runs and every learned run
+# that met the bar on its pick or held-out episodes (arm (r)'s are arm (n)'s), on 1,000 further episodes of a seed of their own (never a run's, the
+# held-out test's or the sensitivity command's), in the test mode and without exploration.
+# `make long-test` (ros2 run fgnp_evolver sensitivity --config .../long_test.yaml) writes
+# results/long_test. The held-out 100 episodes stay the experiment's measure; this says how
+# often a wall contact rarer than one in 100 episodes comes.
+name: long_test
+episodes:
+  seed: 20261216
+  count: 1000
+  steps: 1000
+  learn: true
+  epsilon: 0.05
+controllers:
+  rules: {kind: rules}                     # arm (d)
+  orbit_0: {kind: genome, path: results/paper/gnp_orbit/seed_0/best.json}
+  orbit_1: {kind: genome, path: results/paper/gnp_orbit/seed_1/best.json}
+  orbit_2: {kind: genome, path: results/paper/gnp_orbit/seed_2/best.json}
+  orbit_3: {kind: genome, path: results/paper/gnp_orbit/seed_3/best.json}
+  orbit_4: {kind: genome, path: results/paper/gnp_orbit/seed_4/best.json}
+  g_2: {kind: genome, path: results/paper/gnp_learned_steady/seed_2/best.json}
+  k_0: {kind: genome, path: results/paper/gnp_learned_stop/seed_0/best.json}
+  k_3: {kind: genome, path: results/paper/gnp_learned_stop/seed_3/best.json}
+  l_1: {kind: genome, path: results/paper/gnp_learned_wait/seed_1/best.json}
+  l_3: {kind: genome, path: results/paper/gnp_learned_wait/seed_3/best.json}
+  n_0: {kind: genome, path: results/paper/gnp_learned_core/seed_0/best.json}
+  n_2: {kind: genome, path: results/paper/gnp_learned_core/seed_2/best.json}
+  p_0: {kind: genome, path: results/paper/gnp_learned_one_step/seed_0/best.json}
+  p_1: {kind: genome, path: results/paper/gnp_learned_one_step/seed_1/best.json}
+variants:
+  test_mode: {}                            # the held-out test's mode
+  no_exploration: {epsilon: 0.0}           # learning online, always the greedy action
