@@ -1,5 +1,6 @@
 # How reliable "meets the bar" is: the rules, the main job's five runs and every learned run
-# that met the bar on its pick or held-out episodes (arm (r)'s are arm (n)'s), on 1,000 further episodes of a seed of their own (never a run's, the
+# that met the bar on its pick or held-out episodes (arm (r)'s seeds 0 and 2
+# are arm (n)'s), on 1,000 further episodes of a seed of their own (never a run's, the
 # held-out test's or the sensitivity command's), in the test mode and without exploration.
 # `make long-test` (ros2 run fgnp_evolver sensitivity --config .../long_test.yaml) writes
 # results/long_test. The held-out 100 episodes stay the experiment's measure; this says how
@@ -25,6 +26,7 @@ controllers:
   l_3: {kind: genome, path: results/paper/gnp_learned_wait/seed_3/best.json}
   n_0: {kind: genome, path: results/paper/gnp_learned_core/seed_0/best.json}
   n_2: {kind: genome, path: results/paper/gnp_learned_core/seed_2/best.json}
+  r_3: {kind: genome, path: results/paper/gnp_learned_restarts/seed_3/best.json}
   p_0: {kind: genome, path: results/paper/gnp_learned_one_step/seed_0/best.json}
   p_1: {kind: genome, path: results/paper/gnp_learned_one_step/seed_1/best.json}
 variants:
