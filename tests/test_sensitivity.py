@@ -80,4 +80,5 @@ def test_the_shipped_configs_resolve_against_the_committed_results(name):
     controllers = resolve_controllers(config, repository)
     assert set(controllers) == set(config['controllers'])
     # Every GNP controller is a genome read from a committed file (the rules are code).
-    assert all(genome is not None for n, (genome, _) in controllers.items() if n != 'rules')
+    assert all(genome is not None for n, (genome, _) in controllers.items()
+               if config['controllers'][n]['kind'] != 'rules')
