@@ -47,6 +47,9 @@ arms:
   gnp_learned_core:
     kind: evolve
     config: evolve_learned_core.yaml
+  gnp_learned_restarts:
+    kind: evolve
+    config: evolve_learned_restarts.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
