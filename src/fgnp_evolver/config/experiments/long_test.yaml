@@ -26,7 +26,9 @@ controllers:
   l_3: {kind: genome, path: results/paper/gnp_learned_wait/seed_3/best.json}
   n_0: {kind: genome, path: results/paper/gnp_learned_core/seed_0/best.json}
   n_2: {kind: genome, path: results/paper/gnp_learned_core/seed_2/best.json}
+  r_1: {kind: genome, path: results/paper/gnp_learned_restarts/seed_1/best.json}
   r_3: {kind: genome, path: results/paper/gnp_learned_restarts/seed_3/best.json}
+  r_4: {kind: genome, path: results/paper/gnp_learned_restarts/seed_4/best.json}
   p_0: {kind: genome, path: results/paper/gnp_learned_one_step/seed_0/best.json}
   p_1: {kind: genome, path: results/paper/gnp_learned_one_step/seed_1/best.json}
 variants:
