@@ -1,8 +1,9 @@
 """`ros2 run fgnp_sim sim` as a user runs it: a client resets it, drives it, reads it."""
 
 import signal
+import time
 
-from conftest import wait_for
+from conftest import TIMEOUT, wait_for
 from fgnp_msgs.msg import WorldState
 from fgnp_msgs.srv import ResetEpisode
 from geometry_msgs.msg import PoseStamped, Twist
@@ -10,6 +11,9 @@ import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+
+RESEND_AFTER = 5.0  # s without a reset response before the same request goes again
 
 
 @pytest.fixture(scope='module')
@@ -43,10 +47,21 @@ class SimClient:
     def reset(self, episode, seed, max_steps=0):
         self.wait(self.reset_client.service_is_ready, 'sim/reset')
         self.wait(lambda: self.cmd.get_subscription_count() > 0, 'the cmd_vel subscriber')
-        future = self.reset_client.call_async(
-            ResetEpisode.Request(episode=episode, seed=seed, max_steps=max_steps))
-        self.wait(future.done, 'the reset response')
-        return future.result()
+        request = ResetEpisode.Request(episode=episode, seed=seed, max_steps=max_steps)
+        deadline = time.monotonic() + TIMEOUT
+        while True:
+            future = self.reset_client.call_async(request)
+            try:
+                wait_for(future.done, 'the reset response', spin=self.spin,
+                         timeout=RESEND_AFTER)
+                return future.result()
+            except AssertionError:
+                # A DDS discovery race can lose a service's response (the server's reply
+                # writer not yet matched to this client's reader: ros2/rmw_connextdds#132
+                # describes it); the same reset again is harmless: it restarts the episode,
+                # and `of_episode` reads the episode from its last reset on.
+                self.reset_client.remove_pending_request(future)
+                assert time.monotonic() < deadline, 'timed out waiting for the reset response'
 
     def send(self, linear, angular):
         msg = Twist()
@@ -54,7 +69,10 @@ class SimClient:
         self.cmd.publish(msg)
 
     def of_episode(self, episode):
-        return [s for s in self.states if s.episode == episode]
+        # The episode's states from its last reset (step 0) on; a topic delivers in order.
+        states = [s for s in self.states if s.episode == episode]
+        starts = [k for k, s in enumerate(states) if s.step == 0]
+        return states[starts[-1]:] if starts else states
 
     def close(self):
         self.executor.remove_node(self.node)
