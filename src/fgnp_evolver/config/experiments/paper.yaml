@@ -66,6 +66,9 @@ arms:
   gnp_learned_restarts:      # (r) (n) evolved again, at most 4 times, until the final
     kind: evolve             # pick meets the bar on the pick episodes
     config: evolve_learned_restarts.yaml
+  gnp_learned_restarts_repeat:  # (s) (r) with a judgement-only cycle running the last
+    kind: evolve             # processing node again, not a standstill and then its command
+    config: evolve_learned_restarts_repeat.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
