@@ -9,8 +9,9 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 .PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
-	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts models sensitivity \
-	exploration long-test experiment test docs fuzz soak bench lint lock clean
+	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
+	evolve-learned-restarts-repeat models sensitivity exploration long-test experiment test \
+	docs fuzz soak bench lint lock clean
 
 all: build
 
@@ -55,10 +56,12 @@ evolve: build
 #                             runs the last processing node again, not its command blind)
 #   evolve-learned-restarts   arm (r): (n) evolved again, at most 4 times, until the final
 #                             pick meets the bar on its pick episodes
+#   evolve-learned-restarts-repeat  arm (s): (r) with genome.idle: repeat
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
 	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
-	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts
+	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
+	evolve-learned-restarts-repeat
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
