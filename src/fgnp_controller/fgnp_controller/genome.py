@@ -18,6 +18,9 @@ idle                optional: a step in which no node gives a command keeps the 
                     (`repeat`) a judgement-only cycle runs the last processing node again
 idle_wait           optional, with `idle: stop`: a standstill lasts at most this many
                     control steps in a row, then the kept command drives again
+idle_after_wait     optional, with `idle_wait`: what drives after the wait in a
+                    judgement-only cycle: the kept command (`keep`, the default) or the
+                    last processing node acting again (`repeat`)
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
 behaviour_models    optional: learned node type -> installed model name or embedded model;
                     a type not named uses its shipped model `<type>_default`
@@ -70,6 +73,8 @@ DEFAULT_STEERING_GAIN = 10.0  # 1/s
 # What a step in which no node gives a command does (the genome's `idle`).
 KEEP_COMMAND, STOP, REPEAT_NODE = 'keep', 'stop', 'repeat'
 IDLE_MODES = (KEEP_COMMAND, STOP, REPEAT_NODE)
+# What drives a judgement-only cycle once a standstill's wait is over (`idle_after_wait`).
+AFTER_WAIT_MODES = (KEEP_COMMAND, REPEAT_NODE)
 
 
 class GenomeError(ValueError):
@@ -196,6 +201,9 @@ def validate(document):
     if 'idle_wait' in document and document.get('idle', KEEP_COMMAND) != STOP:
         raise GenomeError('$.idle_wait', f'a wait needs idle: {STOP} (with idle: '
                           f'{KEEP_COMMAND} or {REPEAT_NODE} the robot never stands still)')
+    if 'idle_after_wait' in document and 'idle_wait' not in document:
+        raise GenomeError('$.idle_after_wait', 'what drives after a wait needs idle_wait '
+                          '(without one a standstill never ends)')
     resolve_models(document)
     return document
 
@@ -365,12 +373,13 @@ def _node_class_or_none(kind):
 
 def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
                  speed_thresholds=PAPER_SPEED_THRESHOLDS, judgement_sets=None,
-                 steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND, idle_wait=None):
+                 steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND, idle_wait=None,
+                 idle_after_wait=KEEP_COMMAND):
     """
     Return a genome with the paper's settings and no nodes yet (not valid until filled).
 
-    `idle` and `idle_wait` (control steps) are written only when they are not the default,
-    so genomes of the paper's reading stay as they were.
+    `idle`, `idle_wait` (control steps) and `idle_after_wait` are written only when they are
+    not the default, so genomes of the paper's reading stay as they were.
     """
     document = {
         'format': FORMAT, 'version': VERSION, 'nodes': [],
@@ -382,6 +391,8 @@ def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
         document['idle'] = idle
     if idle_wait is not None:
         document['idle_wait'] = idle_wait
+    if idle_after_wait != KEEP_COMMAND:
+        document['idle_after_wait'] = idle_after_wait
     return document
 
 

@@ -25,7 +25,11 @@ as with `keep`, once the wait is over. With `idle` set to `repeat`, a judgement-
 runs the processing node that acted last once more on the step's observation (the graph
 stays where the cycle is): the behaviour lasts until a judgement hands over to another, and
 what it commands follows what it sees, where `keep` drives its last command blind (before
-any node has acted, the step keeps the first command, as with `keep`).
+any node has acted, the step keeps the first command, as with `keep`). With `idle: stop`,
+`idle_wait` and `idle_after_wait: repeat`, a judgement-only cycle stands still for the wait
+and then runs the processing node that acted last again, as `repeat` does, for as long as
+the cycle holds: the standstill stays (a loop of judgements is first a pause), and what
+drives after it follows what the node sees rather than the kept command blind.
 
 The trace holds the id of the node active at each step (for a guard event, the judgement node
 where the chain stopped; with `repeat`, the processing node that acted again: only
@@ -66,6 +70,7 @@ class Program:
         self.stop_when_idle = genome.get('idle', KEEP_COMMAND) == STOP
         self.repeat_when_idle = genome.get('idle', KEEP_COMMAND) == REPEAT_NODE
         self.idle_wait = genome.get('idle_wait')  # steps; None: a standstill has no limit
+        self.repeat_after_wait = genome.get('idle_after_wait', KEEP_COMMAND) == REPEAT_NODE
         self.record_trace = record_trace
         models = resolve_models(genome)
         if model is not None:
@@ -152,7 +157,8 @@ class Program:
                     self.guard_events += 1
                     self.current = node
                     self.active = node
-                    if self.repeat_when_idle and self.last_processing >= 0:
+                    if self.last_processing >= 0 and (self.repeat_when_idle
+                                                      or self._wait_is_over()):
                         return self._repeat_last(observation)
                     if self.record_trace:
                         self.trace.append(self.ids[node])
@@ -199,6 +205,11 @@ class Program:
             self.trace.append(self.ids[node])
         self.command = self._kept_command()
         return self.command
+
+    def _wait_is_over(self):
+        # With idle_after_wait repeat: whether the standstill has lasted its idle_wait steps
+        # (idle_steps stays there while the repeated node drives; a node's command resets it).
+        return self.repeat_after_wait and self.idle_steps >= self.idle_wait
 
     def _kept_command(self):
         limit = self.max_angular_speed

@@ -229,6 +229,33 @@ def test_idle_repeat_runs_the_last_processing_node_again_in_a_judgement_only_cyc
     assert [keep.step(o) for o in seen] == [wanted[0]] * 6
 
 
+def test_idle_after_wait_repeat_stands_still_for_the_wait_then_runs_the_last_node_again():
+    # The speed node, then a judgement-only cycle: with idle stop and a wait of 2, the cycle
+    # stands still for 2 steps; then keep drives the speed node's first command blind, while
+    # repeat runs the speed node on what it sees, as a program of that node alone does.
+    cycle = [{'id': 0, 'type': 'start', 'next': 1},
+             {'id': 1, 'type': 'speed', 'time': 1, 'next': 2},
+             {'id': 2, 'type': 'nearest_wall', 'branches': [3, 3, 3, 3]},
+             {'id': 3, 'type': 'nearest_wall', 'branches': [2, 2, 2, 2]}]
+    seen = [observation(distance=d) for d in (0.15, 0.6, 0.6, 0.15, 0.9, 0.3, 0.05)]
+    alone = Program(genome([{'id': 0, 'type': 'start', 'next': 1},
+                            {'id': 1, 'type': 'speed', 'time': 1, 'next': 1}]))
+    alone.reset(0)
+    wanted = [alone.step(o) for o in seen]
+    assert len(set(wanted[3:])) >= 3  # the speed node commands differently after the wait
+    still = (0.0, 0.0)
+    repeat = Program(genome(cycle, idle='stop', idle_wait=2, idle_after_wait='repeat'))
+    assert repeat.genome['idle_after_wait'] == 'repeat'
+    for seed in (0, 1):  # the wait starts again each episode
+        repeat.reset(seed)
+        assert [repeat.step(o) for o in seen] == [wanted[0], still, still] + wanted[3:]
+        assert repeat.trace == [1, 2, 2, 1, 1, 1, 1]  # standing in the cycle, then acting
+        assert repeat.guard_events == 6
+    keep = Program(genome(cycle, idle='stop', idle_wait=2))
+    keep.reset(0)
+    assert [keep.step(o) for o in seen] == [wanted[0], still, still] + [wanted[0]] * 4
+
+
 def test_idle_repeat_keeps_the_first_command_until_a_node_has_acted_in_the_episode():
     # A cycle of two judgements that leaves for the speed node only with the east wall
     # nearest: the first episode sees it once, the second never.
@@ -269,6 +296,18 @@ def test_a_bad_idle_is_refused_with_its_path():
         genomes.validate(document)
     document['idle'] = 'repeat'  # a cycle acts again: no standstill either
     with pytest.raises(genomes.GenomeError, match='idle_wait: a wait needs idle: stop'):
+        genomes.validate(document)
+    document['idle'] = 'stop'
+    for after in ('repeat', 'keep'):
+        document['idle_after_wait'] = after
+        assert genomes.validate(document)['idle_after_wait'] == after
+    for after in ('stop', 'drive', None, 1):
+        document['idle_after_wait'] = after
+        with pytest.raises(genomes.GenomeError, match='idle_after_wait'):
+            genomes.validate(document)
+    document['idle_after_wait'] = 'repeat'
+    del document['idle_wait']  # no wait: the standstill never ends, nothing drives after it
+    with pytest.raises(genomes.GenomeError, match='idle_after_wait: what drives after a wait'):
         genomes.validate(document)
 
 

@@ -13,7 +13,7 @@ import os
 import re
 
 from fgnp_controller.genome import (
-    DEFAULT_MODEL, DEFAULT_STEERING_GAIN, IDLE_MODES, KEEP_COMMAND, STOP)
+    AFTER_WAIT_MODES, DEFAULT_MODEL, DEFAULT_STEERING_GAIN, IDLE_MODES, KEEP_COMMAND, STOP)
 from fgnp_controller.jsonio import read_limited, schema_message
 import jsonschema
 import yaml
@@ -99,7 +99,10 @@ SCHEMA = {
             'idle': {'enum': list(IDLE_MODES), 'default': KEEP_COMMAND},
             # With idle stop: control steps a standstill lasts at most (null: no limit).
             'idle_wait': {'type': ['integer', 'null'], 'minimum': 1, 'maximum': 1000000,
-                          'default': None}}},
+                          'default': None},
+            # With a wait: what drives a judgement-only cycle once it is over, the kept
+            # command or the last processing node acting again.
+            'idle_after_wait': {'enum': list(AFTER_WAIT_MODES), 'default': KEEP_COMMAND}}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
         'world': {'type': 'object', 'default': {}},
@@ -358,6 +361,9 @@ def validate(config, source='config'):
                           f'got {wait!r}')
     if wait is not None and genome.get('idle', KEEP_COMMAND) != STOP:
         raise ConfigError(f'{source}: genome.idle_wait: a wait needs genome.idle: {STOP}')
+    if genome.get('idle_after_wait', KEEP_COMMAND) != KEEP_COMMAND and wait is None:
+        raise ConfigError(f'{source}: genome.idle_after_wait: what drives after a wait '
+                          'needs genome.idle_wait')
     low, high = genome.get('time_range', [1, 1])
     if low > high:
         raise ConfigError(f'{source}: genome.time_range: the low end {low} is above {high}')

@@ -104,6 +104,7 @@ class GenomeSettings:
     steering_gain: float = _default('genome', 'steering_gain')  # 1/s
     idle: str = _default('genome', 'idle')  # keep, stop or repeat: a step no node commands
     idle_wait: int | None = _default('genome', 'idle_wait')  # steps a standstill lasts at most
+    idle_after_wait: str = _default('genome', 'idle_after_wait')  # keep or repeat, after it
 
     def __post_init__(self):
         """Keep the time range as a pair."""
@@ -238,6 +239,7 @@ class RunSettings:
         return {'model': self.genome.fuzzy_rl_model,
                 'steering_gain': self.genome.steering_gain, 'idle': self.genome.idle,
                 'idle_wait': self.genome.idle_wait,
+                'idle_after_wait': self.genome.idle_after_wait,
                 'speed_levels': self.fitness.speed_levels,
                 'speed_thresholds': self.fitness.ball_distances,
                 'judgement_sets': dict(DEFAULT_JUDGEMENT_SETS, **self.genome.judgement_sets)}

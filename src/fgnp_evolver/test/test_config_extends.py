@@ -23,6 +23,8 @@ def test_an_arm_config_is_its_parent_and_its_one_difference():
     assert shipped('evolve_learned_restarts_repeat.yaml') == merge(
         shipped('evolve_learned_restarts.yaml'), {'genome': {'idle': 'repeat',
                                                              'idle_wait': None}})
+    assert shipped('evolve_learned_wait_repeat.yaml') == merge(
+        shipped('evolve_learned_restarts.yaml'), {'genome': {'idle_after_wait': 'repeat'}})
     # Arm (n) keeps arm (l)'s ranking and waits but has a node set of its own.
     wait = shipped('evolve_learned_wait.yaml')
     assert core['selection'] == wait['selection'] and core['validation'] == wait['validation']

@@ -314,6 +314,10 @@ def test_every_genome_of_a_run_carries_its_idle_wait():
     assert {g['idle_wait'] for g in children} == {30}
     plain, _ = optimizer_class(small_config()).initial_population(small_config())
     assert not any('idle_wait' in g for g in plain)  # not written when there is no wait
+    assert not any('idle_after_wait' in g for g in population + plain)  # nor the default
+    config = small_config(genome={'idle': 'stop', 'idle_wait': 30, 'idle_after_wait': 'repeat'})
+    children = evolve(config.changed({'generations': 1}), ConnectionCountEvaluator()).population
+    assert {(g['idle_wait'], g['idle_after_wait']) for g in children} == {(30, 'repeat')}
 
 
 @pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0),
@@ -334,6 +338,10 @@ def test_cmaes_refuses_the_selection_orders(key, value):
     ({'genome': {'idle_wait': 30}}, 'genome.idle_wait: a wait needs genome.idle: stop'),
     ({'genome': {'idle': 'stop', 'idle_wait': 0}}, 'genome.idle_wait'),
     ({'genome': {'idle': 'stop', 'idle_wait': 30.0}}, 'genome.idle_wait: a whole number'),
+    ({'genome': {'idle': 'stop', 'idle_after_wait': 'repeat'}},
+     'genome.idle_after_wait: what drives after a wait needs genome.idle_wait'),
+    ({'genome': {'idle': 'stop', 'idle_wait': 30, 'idle_after_wait': 'stop'}},
+     'genome.idle_after_wait'),
     ({'optimizer': 'cmaes', 'genome': {'idle': 'stop'}}, "genome.idle: CMA-ES's network"),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),

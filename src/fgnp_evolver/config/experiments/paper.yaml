@@ -69,6 +69,9 @@ arms:
   gnp_learned_restarts_repeat:  # (s) (r) with a judgement-only cycle running the last
     kind: evolve             # processing node again, not a standstill and then its command
     config: evolve_learned_restarts_repeat.yaml
+  gnp_learned_wait_repeat:   # (t) (r) with a judgement-only cycle's pause ending in the last
+    kind: evolve             # processing node acting again, not its command blind
+    config: evolve_learned_wait_repeat.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
