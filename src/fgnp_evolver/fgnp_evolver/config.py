@@ -121,6 +121,11 @@ SCHEMA = {
             'episodes': dict(_INT, minimum=1, maximum=100000, default=10),
             'finalists': dict(_INT, minimum=1, maximum=1000, default=5),
             'pick_episodes': dict(_INT, minimum=0, maximum=100000, default=0),
+            # The mode the top play the validation episodes in every generation: training
+            # (greedy, not learning, as the population is played) or test (the
+            # controller's test mode). It orders the finalists and the best so far; the
+            # population is still played, ranked and bred in training mode.
+            'mode': {'enum': list(PICK_MODES), 'default': 'training'},
             # The mode the finalists play the pick episodes in: test, as held-out episodes
             # are played (the controller's test mode), or training (greedy, not learning).
             'pick_mode': {'enum': list(PICK_MODES), 'default': 'test'}}},

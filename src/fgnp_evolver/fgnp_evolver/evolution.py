@@ -20,7 +20,11 @@ that touched no wall there comes first, then the best validation mean (`pick_key
 `validation.finalists` best of the whole run by that order are kept; after the last
 generation they play `validation.pick_episodes` more episodes (a stream of their own again,
 enough that a rare wall contact shows), and best.json is the finalist that touched no wall
-there, then the best mean (the paper picked by watching the top 5 elites).
+there, then the best mean (the paper picked by watching the top 5 elites). The validation
+episodes are played greedily and frozen, as training is, unless `validation.mode` is `test`:
+then in the controller's test mode, as the pick and the held-out episodes are, so that the
+finalists are the programs that hold up under its exploration (the population is still
+played, ranked and bred frozen and greedy).
 
 The checkpoint after generation g holds the bred population of generation g + 1 and the GA
 generator's state, so `--resume` starts with generation g + 1 and ends exactly where an
@@ -210,6 +214,8 @@ def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
     finalists = settings.validation.finalists if settings.validation else \
         Validation.finalists
     training = settings.evaluation()
+    validating = settings.evaluation(
+        test=settings.validation is not None and settings.validation.mode == 'test')
     started = clock()
     for reporter in reporters:
         reporter.start(settings, state)
@@ -246,7 +252,8 @@ def evolve(settings, evaluator, state=None, reporters=(), clock=time.monotonic):
             # The top by training fitness, scored on the validation episodes; the first of
             # them by pick_key (the earlier rank on a tie) competes with the best so far.
             ranks = order[:settings.validation.top]
-            checked = evaluator.evaluate([population[i] for i in ranks], validation, training)
+            checked = evaluator.evaluate([population[i] for i in ranks], validation,
+                                         validating)
             state.evaluations += len(ranks) * len(validation)
             candidates = [{'genome': population[i], 'generation': g,
                            'validation': score.fitness,

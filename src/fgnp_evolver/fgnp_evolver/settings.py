@@ -120,6 +120,7 @@ class Validation:
     finalists: int = _default('validation', 'finalists')  # kept for the final pick
     pick_episodes: int = _default('validation', 'pick_episodes')  # the final pick's
     pick_mode: str = _default('validation', 'pick_mode')  # test or training
+    mode: str = _default('validation', 'mode')  # the validation episodes': training or test
 
 
 @dataclass(frozen=True)

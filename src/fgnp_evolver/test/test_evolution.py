@@ -338,6 +338,7 @@ def test_cmaes_refuses_the_selection_orders(key, value):
     ({'genome': {'idle_wait': 30}}, 'genome.idle_wait: a wait needs genome.idle: stop'),
     ({'genome': {'idle': 'stop', 'idle_wait': 0}}, 'genome.idle_wait'),
     ({'genome': {'idle': 'stop', 'idle_wait': 30.0}}, 'genome.idle_wait: a whole number'),
+    ({'validation': {'mode': 'greedy'}}, 'validation.mode'),
     ({'genome': {'idle': 'stop', 'idle_after_wait': 'repeat'}},
      'genome.idle_after_wait: what drives after a wait needs genome.idle_wait'),
     ({'genome': {'idle': 'stop', 'idle_wait': 30, 'idle_after_wait': 'stop'}},
@@ -562,6 +563,29 @@ def test_a_checkpoint_whose_config_was_edited_or_does_not_fit_is_refused(tmp_pat
     result = evolve_command('--resume', str(tmp_path), cwd=tmp_path)
     assert result.returncode == 2 and 'Traceback' not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_validation_in_test_mode_plays_only_the_validation_episodes_in_test_mode(tmp_path):
+    class Recording(LocalEvaluator):
+        def evaluate(self, genomes_played, episodes, settings):
+            played.append((len(episodes), settings.learn, settings.epsilon))
+            return super().evaluate(genomes_played, episodes, settings)
+    config = small_config(generations=1)
+    tested = small_config(generations=1, validation=dict(SMALL['validation'], mode='test'))
+    assert (config.validation.mode, tested.validation.mode) == ('training', 'test')
+    runs, calls = [], []
+    for settings in (config, tested):
+        played = []
+        with Recording(1) as evaluator:
+            runs.append(evolve(settings, evaluator))
+        calls.append(set(played))
+    # Training (2 episodes) and hill climbing stay greedy and frozen; validation (3) and the
+    # pick (6) are played as the held-out episodes are in the test mode.
+    assert calls[0] == {(2, False, 0.0), (3, False, 0.0), (6, True, 0.1)}
+    assert calls[1] == {(2, False, 0.0), (3, True, 0.1), (6, True, 0.1)}
+    greedy, explored = (state.history[0] for state in runs)
+    assert greedy['best_fitness'] == explored['best_fitness']  # the same population
+    assert greedy['validation_fitness'] != explored['validation_fitness']
 
 
 def test_the_pick_plays_in_the_configured_mode_and_a_finished_run_is_picked_again(tmp_path):
