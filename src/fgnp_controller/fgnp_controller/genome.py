@@ -201,7 +201,8 @@ def validate(document):
     if 'idle_wait' in document and document.get('idle', KEEP_COMMAND) != STOP:
         raise GenomeError('$.idle_wait', f'a wait needs idle: {STOP} (with idle: '
                           f'{KEEP_COMMAND} or {REPEAT_NODE} the robot never stands still)')
-    if 'idle_after_wait' in document and 'idle_wait' not in document:
+    if document.get('idle_after_wait', KEEP_COMMAND) != KEEP_COMMAND and \
+            'idle_wait' not in document:
         raise GenomeError('$.idle_after_wait', 'what drives after a wait needs idle_wait '
                           '(without one a standstill never ends)')
     resolve_models(document)

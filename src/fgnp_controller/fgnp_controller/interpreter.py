@@ -70,7 +70,8 @@ class Program:
         self.stop_when_idle = genome.get('idle', KEEP_COMMAND) == STOP
         self.repeat_when_idle = genome.get('idle', KEEP_COMMAND) == REPEAT_NODE
         self.idle_wait = genome.get('idle_wait')  # steps; None: a standstill has no limit
-        self.repeat_after_wait = genome.get('idle_after_wait', KEEP_COMMAND) == REPEAT_NODE
+        self.repeat_after_wait = self.idle_wait is not None and genome.get(
+            'idle_after_wait', KEEP_COMMAND) == REPEAT_NODE
         self.record_trace = record_trace
         models = resolve_models(genome)
         if model is not None:

@@ -256,6 +256,27 @@ def test_idle_after_wait_repeat_stands_still_for_the_wait_then_runs_the_last_nod
     assert [keep.step(o) for o in seen] == [wanted[0], still, still] + [wanted[0]] * 4
 
 
+def test_idle_after_wait_pauses_again_in_a_cycle_entered_after_a_command():
+    # A cycle of two judgements with the east wall nearest; with the north wall nearest the
+    # first hands over to the speed node. Each time the cycle is entered after the speed
+    # node's command it stands still for the wait of 2 again, then the speed node acts again.
+    program = Program(genome([
+        {'id': 0, 'type': 'start', 'next': 1},
+        {'id': 1, 'type': 'speed', 'time': 1, 'next': 2},
+        {'id': 2, 'type': 'nearest_wall', 'branches': [1, 3, 3, 3]},
+        {'id': 3, 'type': 'nearest_wall', 'branches': [2, 2, 2, 2]},
+    ], idle='stop', idle_wait=2, idle_after_wait='repeat'))
+    east, north = observation(distance=0.15), observation(distance=0.15, wall=NORTH)
+    program.reset(0)
+    seen = [east, east, east, east, north, east, east, east]
+    commands = [program.step(o) for o in seen]
+    drive, still = commands[0], (0.0, 0.0)
+    assert drive != still
+    assert commands == [drive, still, still, drive, drive, still, still, drive]
+    assert program.trace == [1, 2, 2, 1, 1, 2, 2, 1]
+    assert program.guard_events == 6
+
+
 def test_idle_repeat_keeps_the_first_command_until_a_node_has_acted_in_the_episode():
     # A cycle of two judgements that leaves for the speed node only with the east wall
     # nearest: the first episode sees it once, the second never.

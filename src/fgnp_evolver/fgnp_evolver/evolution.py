@@ -24,7 +24,8 @@ there, then the best mean (the paper picked by watching the top 5 elites). The v
 episodes are played greedily and frozen, as training is, unless `validation.mode` is `test`:
 then in the controller's test mode, as the pick and the held-out episodes are, so that the
 finalists are the programs that hold up under its exploration (the population is still
-played, ranked and bred frozen and greedy).
+played, ranked and bred frozen and greedy; the validation order also decides the best so far,
+whose stagnation starts hill climbing).
 
 The checkpoint after generation g holds the bred population of generation g + 1 and the GA
 generator's state, so `--resume` starts with generation g + 1 and ends exactly where an
