@@ -8,6 +8,7 @@ from conftest import wait_for
 from fgnp_controller import genome as genomes
 from fgnp_evolver.evaluation import episodes_for, EvaluationSettings, TRAIN_STREAM
 from fgnp_evolver.evaluation.local import LocalEvaluator
+from fgnp_evolver.fitness import mean_score
 from fgnp_msgs.msg import GenerationStats
 import numpy as np
 import pytest
@@ -113,6 +114,61 @@ def test_a_dropped_world_state_is_detected_and_the_episode_re_run(
     assert dropped
     assert ros_evaluator.reruns == before + 1
     assert scores[0].fitness == pytest.approx(local_scores[0].fitness, rel=1e-9)
+
+
+TEST_MODE = EvaluationSettings(learn=True, epsilon=0.2)  # the held-out test's way of play
+# Episodes in which what the example learns changes what it does next (not all do).
+LEARNING_EPISODES = episodes_for(7, TRAIN_STREAM, 0, 3, STEPS)
+
+
+@pytest.fixture(scope='module')
+def learning_scores():
+    """Score the example learning online locally; check that what it learns matters."""
+    genome = sample_genomes()[0]
+    with LocalEvaluator(1) as evaluator:
+        carried = evaluator.evaluate([genome], LEARNING_EPISODES, TEST_MODE)[0]
+        alone = [evaluator.evaluate([genome], [episode], TEST_MODE)[0]
+                 for episode in LEARNING_EPISODES]
+    # What is learned in one episode changes the next ones: this test can tell.
+    assert carried.fitness != pytest.approx(mean_score(alone).fitness, rel=1e-6)
+    return carried
+
+
+def test_learning_online_the_ros_backend_carries_what_was_learned_as_local_does(
+        ros_evaluator, learning_scores):
+    score = ros_evaluator.evaluate(sample_genomes()[:1], LEARNING_EPISODES, TEST_MODE)[0]
+    assert score.fitness == pytest.approx(learning_scores.fitness, rel=1e-9, abs=1e-9)
+    assert score.wall_contacts == learning_scores.wall_contacts
+
+
+def test_learning_online_a_failed_episode_replays_the_genome_from_a_fresh_program(
+        ros_evaluator, learning_scores):
+    pairs = ros_evaluator.pairs
+    originals = [pair.receive for pair in pairs]
+    dropped = []
+
+    def dropping(original):
+        def receive(msg):
+            # Step 7 of the genome's third episode, once: two episodes were learned from.
+            if msg.step == 7 and not dropped and len(seen) == 2:
+                dropped.append(msg.episode)
+                return
+            if msg.step == 0 and msg.episode not in seen:
+                seen.append(msg.episode)
+            original(msg)
+        return receive
+    seen = []
+    for pair in pairs:
+        pair.receive = dropping(pair.receive)
+    before = ros_evaluator.reruns
+    try:
+        score = ros_evaluator.evaluate(sample_genomes()[:1], LEARNING_EPISODES, TEST_MODE)[0]
+    finally:
+        for pair, original in zip(pairs, originals):
+            pair.receive = original
+    assert dropped
+    assert ros_evaluator.reruns == before + 1
+    assert score.fitness == pytest.approx(learning_scores.fitness, rel=1e-9, abs=1e-9)
 
 
 LONG_FIELD = {'field_length': 2.2, 'field_width': 1.1}

@@ -92,10 +92,13 @@ class ControllerNode(Node):
         self.half_length = 0.5 * self.settings['field_length']
         self.half_width = 0.5 * self.settings['field_width']
         self.program = None
+        self.loaded = None  # (genome_json, learn, epsilon) of the last ~/load_genome
         self.pending_seed = None
         self.pending_episode = None
         self.episode = None
         self.episode_start = None  # what identifies the step 0 of the running episode
+        self.episode_done = False  # its last state (done) answered
+        self.finishing = None  # the episode whose last state a kept Program still learns from
         self.last_step = -1
         if self.settings['genome']:
             document = genomes.load(self.settings['genome'])
@@ -171,8 +174,17 @@ class ControllerNode(Node):
 
     def _on_load_genome(self, request, response):
         problem = None
+        loaded = (request.genome_json, request.learn, request.epsilon)
         if not 0.0 <= request.epsilon <= 1.0:  # also false for NaN
             problem = f'epsilon must be in [0, 1], got {request.epsilon}'
+        elif request.keep_learned:
+            # The next episode of the same genome in test mode: what its nodes learned online
+            # carries over, as it does when one Program plays episodes in process.
+            program = self.program
+            if program is None or loaded != self.loaded:
+                problem = ('keep_learned asks to keep the loaded genome, but '
+                           + ('none is loaded' if program is None else
+                              "this genome_json, learn or epsilon is not the loaded one's"))
         else:
             try:
                 document = genomes.loads(request.genome_json)
@@ -184,7 +196,12 @@ class ControllerNode(Node):
             response.message = problem
             self.get_logger().warning(f'genome refused, keeping the old one: {problem}')
             return response
+        if request.keep_learned and self.episode is not None and not self.episode_done:
+            # The last state of the episode before may still be on its way (a topic, not
+            # this service): the kept Program learns from it when it comes.
+            self.finishing = self.episode
         self.program = program
+        self.loaded = loaded
         # The next episode that starts (step 0) draws from exactly this seed; states of an
         # episode that was running before the load are not answered any more. Bound to an
         # episode, only that episode's step 0 starts it: a simulator that repeats an older
@@ -193,7 +210,9 @@ class ControllerNode(Node):
         self.pending_episode = request.episode if request.bind_episode else None
         self.episode = None
         response.success = True
-        response.message = f'loaded a genome of {len(program.ids)} nodes'
+        response.message = (f'kept the genome of {len(program.ids)} nodes and what it learned'
+                            if request.keep_learned else
+                            f'loaded a genome of {len(program.ids)} nodes')
         return response
 
     # -- episodes of a start-up genome --------------------------------------------------------
@@ -255,6 +274,11 @@ class ControllerNode(Node):
             self.last_state_time = self.steady.now()
         if program is None:
             return
+        if msg.done and msg.episode == self.finishing:
+            self.finishing = None
+            program.finish(self._observe(msg))
+            self._save_model()
+            return
         if self.pending_episode is not None and msg.episode != self.pending_episode:
             return  # not the episode the loaded genome is for
         if msg.step == 0 or msg.episode != self.episode:
@@ -271,9 +295,9 @@ class ControllerNode(Node):
         self.last_step = msg.step
         if self.recorder is not None:
             self.recorder.feed(self.state_topic, msg)
-        observation = observe(msg.robot.x, msg.robot.y, msg.robot.theta, msg.ball.x,
-                              msg.ball.y, self.half_length, self.half_width)
+        observation = self._observe(msg)
         if msg.done:
+            self.episode_done = True
             program.finish(observation)
             self._save_model()
             if self.reset_client is not None:
@@ -293,8 +317,14 @@ class ControllerNode(Node):
         active.node_id, active.node_type = program.active_node()
         self.active_pub.publish(active)
 
+    def _observe(self, msg):
+        return observe(msg.robot.x, msg.robot.y, msg.robot.theta, msg.ball.x, msg.ball.y,
+                       self.half_length, self.half_width)
+
     def _start_episode(self, episode):
         self.pending_episode = None
+        self.finishing = None  # its last state came before this step 0, or never comes
+        self.episode_done = False
         if self.pending_seed is not None:
             seed, self.pending_seed = self.pending_seed, None
         else:

@@ -172,6 +172,38 @@ def test_a_genome_bound_to_an_episode_ignores_the_others(rig):
         [(s.robot_x, s.robot_y, s.ball_x) for s in local]
 
 
+def test_keep_learned_goes_on_learning_as_one_program_does_in_process(rig):
+    from fgnp_controller.episode import run_episode
+    from fgnp_controller.interpreter import Program
+    from fgnp_sim.world import World
+    document = genomes.load(EXAMPLE)
+    text = json.dumps(document)
+    # The start-up genome came from a file, not ~/load_genome: there is nothing to keep.
+    refused = rig.call(rig.load_client, LoadGenome.Request(
+        genome_json=text, seed=5, learn=True, epsilon=0.2, keep_learned=True))
+    assert not refused.success and 'keep_learned' in refused.message
+    # Bound to their episodes: the start-up episode, maybe still running, takes no seed.
+    assert rig.call(rig.load_client, LoadGenome.Request(
+        genome_json=text, seed=5, learn=True, epsilon=0.2, bind_episode=True,
+        episode=7)).success
+    rig.episode(7, seed=31, steps=80)
+    other = rig.call(rig.load_client, LoadGenome.Request(
+        genome_json=text, seed=6, learn=True, epsilon=0.3, keep_learned=True))
+    assert not other.success and 'not the loaded one' in other.message
+    kept = rig.call(rig.load_client, LoadGenome.Request(
+        genome_json=text, seed=6, learn=True, epsilon=0.2, keep_learned=True,
+        bind_episode=True, episode=8))
+    assert kept.success and 'kept' in kept.message
+    states, _ = rig.episode(8, seed=32, steps=80)
+    program = Program(document, learn=True, epsilon=0.2)
+    run_episode(World(), program, 31, 5, 80)
+    learned = run_episode(World(), program, 32, 6, 80)
+    fresh = run_episode(World(), Program(document, learn=True, epsilon=0.2), 32, 6, 80)
+    poses = [(s.robot.x, s.robot.y, s.ball.x) for s in states]
+    assert poses == [(s.robot_x, s.robot_y, s.ball_x) for s in learned]
+    assert poses != [(s.robot_x, s.robot_y, s.ball_x) for s in fresh]  # learning carried
+
+
 def test_start_up_parameters_are_read_only_and_the_others_act(rig):
     from rclpy.parameter_client import AsyncParameterClient
     client = AsyncParameterClient(rig.node, '/t_ctl/controller')

@@ -5,7 +5,9 @@ Each episode plays on a pair in a namespace (`/fgnp_w0`, `/fgnp_w1`, ...):
 `controller/load_genome` (the genome, the episode's controller seed, greedy), then `sim/reset`
 (the episode's world seed, lockstep); the simulator publishes `world_state`, the controller
 answers each state with one `cmd_vel`, and the evaluator collects the same `world_state`
-stream and scores it with the same Algorithm 1 function as every backend. A missing step (a
+stream and scores it with the same Algorithm 1 function as every backend. Learning online (the
+test mode), one pair plays all of a genome's episodes in order and the controller keeps what
+the genome learned (`keep_learned`), as one Program does in the local backend. A missing step (a
 gap), a pair that stops stepping for `stall_timeout` in the middle of an episode, or no
 progress within `episode_timeout` re-runs the episode (on another pair when there is one) and
 is counted. The pairs are spawned (`ros2 run` processes this evaluator owns) or found running;
@@ -96,14 +98,18 @@ class WorkerPair:
                 and node.count_publishers(f'{ns}/cmd_vel') >= 1)
 
     def start(self, job, episode_id, genome_json):
-        """Begin a job: load the genome, then reset (continued in the callbacks)."""
+        """
+        Begin the job's next episode: load the genome, then reset (continued in callbacks).
+
+        After the job's first episode the controller keeps the genome and what it learned.
+        """
         self.job, self.episode_id = job, episode_id
         self.rows, self.problem, self.finished = [], None, False
         self.phase = self.LOADING
         self.last_progress = time.monotonic()
         request = LoadGenome.Request(genome_json=genome_json, seed=job.episode.controller_seed,
                                      learn=job.learn, epsilon=job.epsilon, bind_episode=True,
-                                     episode=episode_id)
+                                     episode=episode_id, keep_learned=job.position > 0)
         self.load_client.call_async(request).add_done_callback(self._loaded)
 
     def _loaded(self, future):
@@ -159,13 +165,29 @@ class WorkerPair:
 
 
 class _Job:
-    def __init__(self, genome_index, episode_index, episode, learn, epsilon):
+    """
+    Episodes of one genome that one pair plays in order, with one Program.
+
+    Frozen, each episode is a job of its own (the pairs share a genome's episodes). Learning
+    online (the test mode), a job is all of the genome's episodes, so what its nodes learn
+    carries from one to the next as in the local backend; a failure replays them all.
+    """
+
+    def __init__(self, genome_index, episodes, learn, epsilon):
         self.genome_index = genome_index
-        self.episode_index = episode_index
-        self.episode = episode
+        self.episodes = episodes  # [(index, Episode)]
+        self.position = 0
         self.learn = learn
         self.epsilon = epsilon
         self.reruns = 0
+
+    @property
+    def episode_index(self):
+        return self.episodes[self.position][0]
+
+    @property
+    def episode(self):
+        return self.episodes[self.position][1]
 
 
 class RosEvaluator(Evaluator):
@@ -362,11 +384,13 @@ class RosEvaluator(Evaluator):
             raise BackendError('the settings ask for another world than the worker pairs '
                                'run: give the ros backend the same `world` values')
         texts = [json.dumps(genome) for genome in genomes]
-        queue = [_Job(g, e, episode, settings.learn, settings.epsilon)
-                 for g in range(len(genomes)) for e, episode in enumerate(episodes)]
+        numbered = list(enumerate(episodes))
+        batches = [numbered] if settings.learn else [[item] for item in numbered]
+        queue = [_Job(g, batch, settings.learn, settings.epsilon)
+                 for g in range(len(genomes)) for batch in batches]
         queue.reverse()  # pop() from the end takes them in order
         results = {}
-        total = len(queue)
+        total = len(genomes) * len(episodes)
         while len(results) < total:
             for pair in list(self.pairs):
                 if pair.phase == WorkerPair.IDLE:
@@ -391,11 +415,16 @@ class RosEvaluator(Evaluator):
                         stalled = True
 
                 if pair.finished:
-                    results[(pair.job.genome_index, pair.job.episode_index)] = score_episode(
+                    job = pair.job
+                    results[(job.genome_index, job.episode_index)] = score_episode(
                         pair.rows, settings.fitness, self.world.half_length,
                         self.world.half_width)
                     pair.failures = 0
-                    pair.release()
+                    job.position += 1
+                    if job.position < len(job.episodes):
+                        pair.start(job, self._episode_id(), texts[job.genome_index])
+                    else:
+                        pair.release()
                 elif pair.problem or stalled:
                     job = pair.job
                     reason = pair.problem or f'no progress for {self.episode_timeout:.0f} s'
@@ -413,6 +442,7 @@ class RosEvaluator(Evaluator):
         return self.next_episode
 
     def _rerun(self, job, queue, reason, namespace):
+        job.position = 0  # a job learning online starts again from a fresh Program
         job.reruns += 1
         self.reruns += 1
         if job.reruns > self.max_reruns:
