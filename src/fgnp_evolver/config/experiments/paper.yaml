@@ -24,6 +24,9 @@ arms:
   gnp_orbit:                 # variant, not the paper's: (a)'s nodes plus orbit and ball_distance
     kind: evolve             # (the main job, config/evolve.yaml)
     config: evolve.yaml
+  gnp_orbit_restarts:        # (u) the orbit variant evolved again, at most 4 times, until the
+    kind: evolve             # final pick meets the bar on the pick episodes
+    config: evolve_orbit_restarts.yaml
   cmaes_network:             # (e) CMA-ES over a small neural controller, the same budget
     kind: evolve
     config: evolve_cmaes.yaml
