@@ -59,6 +59,9 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
      'variants: {d: {epsilon: 2}}\n', 'variants.d.epsilon must be a number in [0, 1]'),
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
      'variants: {d: {learn: maybe}}\n', 'variants.d.learn must be true or false'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {online_learning: nowhere}}\n',
+     'variants.d.online_learning must be one of everywhere, where_seen'),
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\n'
      'controllers: {g: {kind: arm, arm: nope, results: nowhere}}\nvariants: {d: {}}\n',
      'no finished run'),
@@ -70,6 +73,19 @@ def test_bad_configs_get_one_line(tmp_path, text, words):
     assert result.returncode == 2
     assert words in result.stderr and 'Traceback' not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_a_variant_sets_where_the_genomes_learn_online_and_only_for_itself():
+    from fgnp_controller import genome as genomes
+    from fgnp_evolver.sensitivity import _learning_where, _split_variant
+    mode, world = _split_variant({'online_learning': 'where_seen', 'epsilon': 0.0,
+                                  'max_acceleration': 30.0})
+    assert mode == {'online_learning': 'where_seen', 'epsilon': 0.0}
+    assert world == {'max_acceleration': 30.0}
+    document = genomes.empty_genome()
+    seen = _learning_where(document, 'where_seen')
+    assert seen['online_learning'] == 'where_seen' and 'online_learning' not in document
+    assert 'online_learning' not in _learning_where(seen, 'everywhere')  # the default
 
 
 @pytest.mark.parametrize('name', ['sensitivity.yaml', 'exploration.yaml', 'long_test.yaml'])

@@ -212,6 +212,22 @@ def never_done(o):
     return False
 
 
+def anywhere(o):
+    """Tell that a behaviour's reward depends only on what its features see, here too."""
+    return True
+
+
+def away_from_walls(o):
+    """
+    Tell that the robot is out of the wall band, where a ball behaviour's reward is its own.
+
+    In the band approach_ball and hold_ball are punished for a wall their features (the
+    ball's angle and distance) do not see: learnt there, the penalty lands on ball states
+    that are as good anywhere else.
+    """
+    return o.distance_to_wall >= WALL_BAND
+
+
 def arrived(o):
     """approach_ball's goal: within ARRIVED of the ball (hold_ball's business from here)."""
     return o.distance_to_ball < ARRIVED
@@ -602,6 +618,9 @@ class Behaviour:
     start: object  # (World, seed) -> the step-0 State
     world: WorldConfig
     training: Training
+    # Observation -> whether the reward there depends only on what the features see; with
+    # the genome's `online_learning: where_seen` the node learns online only there.
+    sees: object = anywhere
 
     @property
     def default_model(self):
@@ -643,7 +662,7 @@ APPROACH_BALL = Behaviour(
     actions=tuple((s, t) for s in PAPER_SPEED_LEVELS for t in (0.0, 2.0, 4.0, 8.0, 14.0, 20.0))
     + _SPINS,
     features=ball_features, command=ball_side_command, reward=approach_reward,
-    done=arrived,
+    done=arrived, sees=away_from_walls,
     start=approach_start, world=OPEN_FIELD,
     training=Training(episodes=8000, steps=300, hold=3, epsilon_start=0.3, epsilon_end=0.01,
                       learning_rate=0.1, discount=0.9, online_learning_rate=0.01,
@@ -657,7 +676,7 @@ HOLD_BALL = Behaviour(
     actions=tuple((S1, t) for t in (-8.0, -4.0, -2.0, 0.0, 2.0, 3.5, 4.5, 5.0, 5.5, 6.0, 6.5,
                                     7.0, 8.0, 10.0, 12.0, 16.0)) + ((0.0, 20.0), (0.0, -20.0)),
     features=ball_features, command=ball_side_command, reward=hold_reward,
-    done=lost,
+    done=lost, sees=away_from_walls,
     start=hold_start, world=OPEN_FIELD,
     training=Training(episodes=20000, steps=300, hold=2, epsilon_start=0.3, epsilon_end=0.01,
                       learning_rate=0.1, discount=0.9, online_learning_rate=0.01,

@@ -21,6 +21,9 @@ idle_wait           optional, with `idle: stop`: a standstill lasts at most this
 idle_after_wait     optional, with `idle_wait`: what drives after the wait in a
                     judgement-only cycle: the kept command (`keep`, the default) or the
                     last processing node acting again (`repeat`)
+online_learning     optional: where a learned node learns online in test mode: in every
+                    state (`everywhere`, the default) or only where its reward depends on
+                    nothing its inputs do not see (`where_seen`; `Behaviour.sees`)
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
 behaviour_models    optional: learned node type -> installed model name or embedded model;
                     a type not named uses its shipped model `<type>_default`
@@ -75,6 +78,9 @@ KEEP_COMMAND, STOP, REPEAT_NODE = 'keep', 'stop', 'repeat'
 IDLE_MODES = (KEEP_COMMAND, STOP, REPEAT_NODE)
 # What drives a judgement-only cycle once a standstill's wait is over (`idle_after_wait`).
 AFTER_WAIT_MODES = (KEEP_COMMAND, REPEAT_NODE)
+# Where a learned node learns online in test mode (`online_learning`).
+LEARN_EVERYWHERE, LEARN_WHERE_SEEN = 'everywhere', 'where_seen'
+ONLINE_LEARNING_MODES = (LEARN_EVERYWHERE, LEARN_WHERE_SEEN)
 
 
 class GenomeError(ValueError):
@@ -375,12 +381,12 @@ def _node_class_or_none(kind):
 def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
                  speed_thresholds=PAPER_SPEED_THRESHOLDS, judgement_sets=None,
                  steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND, idle_wait=None,
-                 idle_after_wait=KEEP_COMMAND):
+                 idle_after_wait=KEEP_COMMAND, online_learning=LEARN_EVERYWHERE):
     """
     Return a genome with the paper's settings and no nodes yet (not valid until filled).
 
-    `idle`, `idle_wait` (control steps) and `idle_after_wait` are written only when they are
-    not the default, so genomes of the paper's reading stay as they were.
+    `idle`, `idle_wait` (control steps), `idle_after_wait` and `online_learning` are written
+    only when they are not the default, so genomes of the paper's reading stay as they were.
     """
     document = {
         'format': FORMAT, 'version': VERSION, 'nodes': [],
@@ -394,6 +400,8 @@ def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
         document['idle_wait'] = idle_wait
     if idle_after_wait != KEEP_COMMAND:
         document['idle_after_wait'] = idle_after_wait
+    if online_learning != LEARN_EVERYWHERE:
+        document['online_learning'] = online_learning
     return document
 
 

@@ -39,7 +39,8 @@ where the chain stopped; with `repeat`, the processing node that acted again: on
 import numpy as np
 
 from . import nodes as node_types
-from .genome import KEEP_COMMAND, PURSUIT_TYPE, REPEAT_NODE, resolve_models, STOP
+from .genome import (KEEP_COMMAND, LEARN_EVERYWHERE, PURSUIT_TYPE, REPEAT_NODE,
+                     resolve_models, STOP)
 
 START_KIND, JUDGEMENT_KIND, PROCESSING_KIND = range(3)
 SAMPLE, MAX = 'sample', 'max'
@@ -84,7 +85,8 @@ class Program:
                 for name, type_sets in genome['judgement_sets'].items()}
         self.context = node_types.NodeContext(
             tuple(genome['speed_levels']), tuple(genome['speed_thresholds']), sets,
-            fuzzy_rl, bool(learn), float(epsilon), self.steering_gain, {}, models)
+            fuzzy_rl, bool(learn), float(epsilon), self.steering_gain, {}, models,
+            genome.get('online_learning', LEARN_EVERYWHERE) == LEARN_EVERYWHERE)
         nodes = genome['nodes']
         self.ids = [node['id'] for node in nodes]
         self.types = [node['type'] for node in nodes]

@@ -297,6 +297,41 @@ def test_a_learned_node_learns_online_from_its_own_reward_in_test_mode(name):
     assert np.array_equal(frozen.models[name].q, shipped.q)
 
 
+@pytest.mark.parametrize('name', ['approach_ball', 'hold_ball'])
+def test_learning_where_seen_a_ball_node_learns_nothing_in_the_wall_band(name):
+    from fgnp_controller.interpreter import Program
+    from fgnp_controller.episode import run_episode
+    from fgnp_sim.world import World
+    document = genome.empty_genome(online_learning=genome.LEARN_WHERE_SEEN)
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': name, 'time': 1, 'next': 1}]
+    genome.validate(document)
+    shipped = genome.installed_model(behaviours.BEHAVIOURS[name].default_model)
+    world = World()
+    edge = 0.5 * world.config.field_length
+    # Along the east wall, 6 cm from it, the ball 30 cm ahead in the band too: 12 steps at
+    # most 2 m/s go 40 cm, all of them within the band.
+    band = ((edge - 0.06, -0.2, math.pi / 2), (edge - 0.05, 0.1))
+    where_seen = Program(document, learn=True, epsilon=0.5)
+    states = run_episode(world, where_seen, 5, 6, 12, poses=band)
+    assert all(edge - s.robot_x < behaviours.WALL_BAND for s in states)
+    assert np.array_equal(where_seen.models[name].q, shipped.q)
+    everywhere = Program(dict(document, online_learning=genome.LEARN_EVERYWHERE), learn=True,
+                         epsilon=0.5)
+    run_episode(world, everywhere, 5, 6, 12, poses=band)
+    assert not np.array_equal(everywhere.models[name].q, shipped.q)
+    # Out of the band it learns as before: the same updates as learning everywhere.
+    state = behaviours.BEHAVIOURS[name].start(World(behaviours.OPEN_FIELD), 5)
+    open_field = ((state.robot_x, state.robot_y, state.robot_theta), (state.ball_x, state.ball_y))
+    learnt = []
+    for mode in genome.ONLINE_LEARNING_MODES:
+        program = Program(dict(document, online_learning=mode), learn=True, epsilon=0.05)
+        run_episode(World(behaviours.OPEN_FIELD), program, 5, 6, 60, poses=open_field)
+        learnt.append(program.models[name].q)
+    assert not np.array_equal(learnt[0], shipped.q)
+    assert np.array_equal(learnt[0], learnt[1])
+
+
 def test_every_reward_reads_contact_from_the_observations():
     from fgnp_sim.observation import observe
     # A robot facing a wall squarely, its face 0.5 mm from it; and one 10 cm off.

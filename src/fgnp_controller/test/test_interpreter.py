@@ -330,6 +330,14 @@ def test_a_bad_idle_is_refused_with_its_path():
     del document['idle_wait']  # no wait: the standstill never ends, nothing drives after it
     with pytest.raises(genomes.GenomeError, match='idle_after_wait: what drives after a wait'):
         genomes.validate(document)
+    del document['idle_after_wait']
+    for where in genomes.ONLINE_LEARNING_MODES:
+        document['online_learning'] = where
+        assert genomes.validate(document)['online_learning'] == where
+    for where in ('seen', 'nowhere', True, None):
+        document['online_learning'] = where
+        with pytest.raises(genomes.GenomeError, match='online_learning'):
+            genomes.validate(document)
 
 
 def test_command_is_speed_level_and_steering_times_gain_clamped():

@@ -13,7 +13,8 @@ import os
 import re
 
 from fgnp_controller.genome import (
-    AFTER_WAIT_MODES, DEFAULT_MODEL, DEFAULT_STEERING_GAIN, IDLE_MODES, KEEP_COMMAND, STOP)
+    AFTER_WAIT_MODES, DEFAULT_MODEL, DEFAULT_STEERING_GAIN, IDLE_MODES, KEEP_COMMAND,
+    LEARN_EVERYWHERE, ONLINE_LEARNING_MODES, STOP)
 from fgnp_controller.jsonio import read_limited, schema_message
 import jsonschema
 import yaml
@@ -102,7 +103,12 @@ SCHEMA = {
                           'default': None},
             # With a wait: what drives a judgement-only cycle once it is over, the kept
             # command or the last processing node acting again.
-            'idle_after_wait': {'enum': list(AFTER_WAIT_MODES), 'default': KEEP_COMMAND}}},
+            'idle_after_wait': {'enum': list(AFTER_WAIT_MODES), 'default': KEEP_COMMAND},
+            # Where learned nodes learn online in test mode: everywhere, or only where their
+            # reward depends on nothing their inputs do not see (the pick and the test only:
+            # evolution plays frozen).
+            'online_learning': {'enum': list(ONLINE_LEARNING_MODES),
+                                'default': LEARN_EVERYWHERE}}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
         'world': {'type': 'object', 'default': {}},

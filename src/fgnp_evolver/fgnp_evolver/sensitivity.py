@@ -16,7 +16,9 @@ best held-out run without a wall contact from an experiment's results directory.
 controllers play in the test mode of the config's `episodes` (epsilon-greedy, learning
 online), as the experiment's held-out test does; a variant may set the test mode's `learn`
 or `epsilon` too (the controller's setting, not the world's), so one table also shows what
-exploration and online learning do. No file holds a wall-clock time.
+exploration and online learning do, and `online_learning` (the genome key, set in every GNP
+controller's genome for that variant: where its learned nodes learn online). No file holds a
+wall-clock time.
 """
 
 import copy
@@ -40,7 +42,8 @@ FIGURES = (('fitness', 'fitness', '{:.0f}'), ('wall_contacts', 'wall-contact ste
            ('mean_distance', 'mean distance to the ball (m)', '{:.3f}'))
 MAX_EPISODES = 10000
 MAX_VARIANTS = 200
-MODE_KEYS = ('learn', 'epsilon')  # a variant's test-mode settings; the rest is its world
+# A variant's test-mode settings (online_learning: the GNP genomes'); the rest is its world.
+MODE_KEYS = ('learn', 'epsilon', 'online_learning')
 
 
 def _positive_int(value, limit):
@@ -102,7 +105,18 @@ def _mode_problem(mapping):
         return 'epsilon must be a number in [0, 1]'
     if not isinstance(mapping.get('learn', TestMode.learn), bool):
         return 'learn must be true or false'
+    if mapping.get('online_learning', genomes.LEARN_EVERYWHERE) not in \
+            genomes.ONLINE_LEARNING_MODES:
+        return 'online_learning must be one of ' + ', '.join(genomes.ONLINE_LEARNING_MODES)
     return None
+
+
+def _learning_where(genome, mode):
+    # The genome with `online_learning: mode` (a copy; the default is not written).
+    document = {key: value for key, value in genome.items() if key != 'online_learning'}
+    if mode != genomes.LEARN_EVERYWHERE:
+        document['online_learning'] = mode
+    return document
 
 
 def _split_variant(variant):
@@ -165,12 +179,14 @@ def run(config, evaluator, results, base=None, progress=print):
     rows = []
     for index, (variant, settings_of_variant) in enumerate(config['variants'].items(), start=1):
         test_mode, world = _split_variant(settings_of_variant)
+        where = test_mode.pop('online_learning', None)
         mode = TestMode.from_mapping({**episodes_config, **test_mode})
         settings = EvaluationSettings(world=dict(world), learn=mode.learn,
                                       epsilon=float(mode.epsilon))
         names = [name for name, (genome, _) in controllers.items() if genome is not None]
-        scores = dict(zip(names, evaluator.evaluate([controllers[n][0] for n in names],
-                                                    episodes, settings)))
+        played = [controllers[n][0] if where is None else
+                  _learning_where(controllers[n][0], where) for n in names]
+        scores = dict(zip(names, evaluator.evaluate(played, episodes, settings)))
         for name, (genome, _) in controllers.items():
             if genome is None:
                 scores[name] = mean_score(play_controller(baselines.RuleController(),
@@ -207,8 +223,8 @@ def markdown(document):
              f"{episodes['count']} episodes of {episodes['steps']} steps per cell (seed "
              f"{episodes['seed']}), the same in every variant; GNP controllers in test mode "
              f'(learning online: {mode.learn}, epsilon {mode.epsilon}) unless a variant sets '
-             'learn or epsilon. Wall-contact steps are summed over the episodes, the other '
-             'figures are means per episode.', '',
+             'learn, epsilon or online_learning. Wall-contact steps are summed over the '
+             'episodes, the other figures are means per episode.', '',
              '## Controllers', '']
     lines += [f'- `{name}`: {description}' for name, description in
               document['controllers'].items()]

@@ -105,6 +105,7 @@ class GenomeSettings:
     idle: str = _default('genome', 'idle')  # keep, stop or repeat: a step no node commands
     idle_wait: int | None = _default('genome', 'idle_wait')  # steps a standstill lasts at most
     idle_after_wait: str = _default('genome', 'idle_after_wait')  # keep or repeat, after it
+    online_learning: str = _default('genome', 'online_learning')  # everywhere or where_seen
 
     def __post_init__(self):
         """Keep the time range as a pair."""
@@ -241,6 +242,7 @@ class RunSettings:
                 'steering_gain': self.genome.steering_gain, 'idle': self.genome.idle,
                 'idle_wait': self.genome.idle_wait,
                 'idle_after_wait': self.genome.idle_after_wait,
+                'online_learning': self.genome.online_learning,
                 'speed_levels': self.fitness.speed_levels,
                 'speed_thresholds': self.fitness.ball_distances,
                 'judgement_sets': dict(DEFAULT_JUDGEMENT_SETS, **self.genome.judgement_sets)}

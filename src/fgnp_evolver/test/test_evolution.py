@@ -320,6 +320,17 @@ def test_every_genome_of_a_run_carries_its_idle_wait():
     assert {(g['idle_wait'], g['idle_after_wait']) for g in children} == {(30, 'repeat')}
 
 
+def test_every_genome_of_a_run_carries_where_it_learns_online():
+    from fgnp_evolver.optimizer import optimizer_class
+    config = small_config(genome={'online_learning': 'where_seen'})
+    population, _ = optimizer_class(config).initial_population(config)
+    assert {g['online_learning'] for g in population} == {'where_seen'}
+    children = evolve(config.changed({'generations': 1}), ConnectionCountEvaluator()).population
+    assert {g['online_learning'] for g in children} == {'where_seen'}
+    plain, _ = optimizer_class(small_config()).initial_population(small_config())
+    assert not any('online_learning' in g for g in plain)  # the default is not written
+
+
 @pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0),
                                         ('resample_top', 3)])
 def test_cmaes_refuses_the_selection_orders(key, value):
@@ -343,6 +354,7 @@ def test_cmaes_refuses_the_selection_orders(key, value):
      'genome.idle_after_wait: what drives after a wait needs genome.idle_wait'),
     ({'genome': {'idle': 'stop', 'idle_wait': 30, 'idle_after_wait': 'stop'}},
      'genome.idle_after_wait'),
+    ({'genome': {'online_learning': 'nowhere'}}, 'genome.online_learning'),
     ({'optimizer': 'cmaes', 'genome': {'idle': 'stop'}}, "genome.idle: CMA-ES's network"),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),

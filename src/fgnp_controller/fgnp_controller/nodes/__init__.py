@@ -48,6 +48,7 @@ class NodeContext(NamedTuple):
     steering_gain: float = 10.0  # 1/s: turn rate (rad/s) = steering angle (rad) x gain
     shared: dict = None  # state the nodes of one individual share, by name (None: none)
     models: dict = None  # learned node type -> its FuzzyQModel (fuzzy_rl: the pursuit model)
+    learn_everywhere: bool = True  # false: learned nodes learn online only where they see
 
 
 class JudgementNode:

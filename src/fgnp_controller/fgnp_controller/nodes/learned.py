@@ -3,8 +3,10 @@ Fuzzy-RL processing nodes: a learned behaviour (`fgnp_controller.behaviours`) ru
 
 Greedy and frozen during evolution; epsilon-greedy and learning online from the behaviour's
 own reward when the individual learns (test mode), in the states its training episodes cover
-(not past its goal, `Behaviour.done`). Every instance of a type in an individual
-shares the individual's one model of that type (`NodeContext.models`).
+(not past its goal, `Behaviour.done`) and, with the genome's `online_learning: where_seen`,
+only where its reward depends on nothing its inputs do not see (`Behaviour.sees`). Every
+instance of a type in an individual shares the individual's one model of that type
+(`NodeContext.models`).
 """
 
 from . import ProcessingNode
@@ -35,8 +37,10 @@ class LearnedBehaviour(ProcessingNode):
         behaviour, context = self.behaviour, self.context
         x = behaviour.features(observation)
         # Past its goal the node acts greedily and learns nothing: no training episode
-        # starts there, so what follows says nothing about its behaviour.
-        if context.learn and not behaviour.done(observation):
+        # starts there, so what follows says nothing about its behaviour. Nor, learning only
+        # where it sees, where its reward holds what its inputs cannot tell.
+        if context.learn and not behaviour.done(observation) and (
+                context.learn_everywhere or behaviour.sees(observation)):
             outputs, firing = self.model.explore(x, self.rng, context.epsilon)
             change = behaviour.command(observation, outputs, self.gain)
             self.pending = (observation, firing, change)
@@ -47,9 +51,11 @@ class LearnedBehaviour(ProcessingNode):
         """Update the model from the step that followed the last action."""
         if self.pending is not None:
             before, firing, change = self.pending
+            self.pending = None
+            if not (self.context.learn_everywhere or self.behaviour.sees(observation)):
+                return  # the step led where the reward holds what the inputs cannot see
             reward, ended = self.behaviour.reward(before, observation, change)
             self.model.update(firing, self.behaviour.features(observation), reward, ended)
-            self.pending = None
 
 
 class FuzzyRL(LearnedBehaviour):
