@@ -150,7 +150,7 @@ def test_learning_online_a_failed_episode_replays_the_genome_from_a_fresh_progra
     def dropping(original):
         def receive(msg):
             # Step 7 of the genome's third episode, once: two episodes were learned from.
-            if msg.step == 7 and not dropped and len(seen) == 2:
+            if msg.step == 7 and not dropped and len(seen) == 3:
                 dropped.append(msg.episode)
                 return
             if msg.step == 0 and msg.episode not in seen:

@@ -98,7 +98,6 @@ class ControllerNode(Node):
         self.episode = None
         self.episode_start = None  # what identifies the step 0 of the running episode
         self.episode_done = False  # its last state (done) answered
-        self.finishing = None  # the episode whose last state a kept Program still learns from
         self.last_step = -1
         if self.settings['genome']:
             document = genomes.load(self.settings['genome'])
@@ -196,10 +195,15 @@ class ControllerNode(Node):
             response.message = problem
             self.get_logger().warning(f'genome refused, keeping the old one: {problem}')
             return response
-        if request.keep_learned and self.episode is not None and not self.episode_done:
-            # The last state of the episode before may still be on its way (a topic, not
-            # this service): the kept Program learns from it when it comes.
-            self.finishing = self.episode
+        last = request.last_state
+        if request.keep_learned and last.done and last.episode == self.episode and \
+                not self.episode_done:
+            # The last state of the episode before is on its way still (a topic, not this
+            # service), or lost to a newer one: the kept Program learns from the request's
+            # copy, so it learns from that state once whichever comes first.
+            self.episode_done = True
+            program.finish(self._observe(last))
+            self._save_model()
         self.program = program
         self.loaded = loaded
         # The next episode that starts (step 0) draws from exactly this seed; states of an
@@ -274,11 +278,6 @@ class ControllerNode(Node):
             self.last_state_time = self.steady.now()
         if program is None:
             return
-        if msg.done and msg.episode == self.finishing:
-            self.finishing = None
-            program.finish(self._observe(msg))
-            self._save_model()
-            return
         if self.pending_episode is not None and msg.episode != self.pending_episode:
             return  # not the episode the loaded genome is for
         if msg.step == 0 or msg.episode != self.episode:
@@ -323,7 +322,6 @@ class ControllerNode(Node):
 
     def _start_episode(self, episode):
         self.pending_episode = None
-        self.finishing = None  # its last state came before this step 0, or never comes
         self.episode_done = False
         if self.pending_seed is not None:
             seed, self.pending_seed = self.pending_seed, None

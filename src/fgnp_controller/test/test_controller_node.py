@@ -12,6 +12,7 @@ from fgnp_msgs.srv import LoadGenome, ResetEpisode
 from fgnp_sim.ros_qos import world_state_qos
 from fgnp_sim.sim_node import SimNode
 from geometry_msgs.msg import Twist
+import numpy as np
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -202,6 +203,56 @@ def test_keep_learned_goes_on_learning_as_one_program_does_in_process(rig):
     poses = [(s.robot.x, s.robot.y, s.ball.x) for s in states]
     assert poses == [(s.robot_x, s.robot_y, s.ball_x) for s in learned]
     assert poses != [(s.robot_x, s.robot_y, s.ball_x) for s in fresh]  # learning carried
+
+
+def test_a_kept_program_learns_once_from_the_last_state_whichever_comes_first(ros):
+    from fgnp_controller.episode import run_episode
+    from fgnp_controller.interpreter import Program
+    from fgnp_sim.observation import observe
+    from fgnp_sim.ros_world_state import fill_world_state
+    from fgnp_sim.world import World
+    document = genomes.load(EXAMPLE)
+    world = World()
+    states = run_episode(world, Program(document), 31, 5, 40)
+    messages = [fill_world_state(WorldState(), state, 0) for state in states]
+    for message in messages:
+        message.episode = 7
+    assert messages[-1].done
+    reference = Program(document, learn=True, epsilon=0.2)  # in process: 40 steps, the end
+    reference.reset(5)
+    for state in states[:-1]:
+        reference.step(observe(state.robot_x, state.robot_y, state.robot_theta, state.ball_x,
+                               state.ball_y, world.half_length, world.half_width))
+    last = states[-1]
+    reference.finish(observe(last.robot_x, last.robot_y, last.robot_theta, last.ball_x,
+                             last.ball_y, world.half_length, world.half_width))
+    text = json.dumps(document)
+
+    def learned(done_first, last_state):
+        node = ControllerNode(namespace='/t_keep')
+        try:
+            assert node._on_load_genome(LoadGenome.Request(
+                genome_json=text, seed=5, learn=True, epsilon=0.2, bind_episode=True,
+                episode=7), LoadGenome.Response()).success
+            for message in messages[:-1] + messages[-1:] * done_first:
+                node._on_state(message)
+            request = LoadGenome.Request(genome_json=text, seed=6, learn=True, epsilon=0.2,
+                                         bind_episode=True, episode=8, keep_learned=True)
+            if last_state:
+                request.last_state = messages[-1]
+            assert node._on_load_genome(request, LoadGenome.Response()).success
+            node._on_state(messages[-1])  # the last state, late: it teaches nothing more
+            return {kind: model.q.copy() for kind, model in node.program.models.items()}
+        finally:
+            node.destroy_node()
+
+    expected = {kind: model.q for kind, model in reference.models.items()}
+    for done_first in (True, False):
+        got = learned(done_first, last_state=True)
+        assert all(np.array_equal(got[kind], expected[kind]) for kind in expected)
+    # Without the request's copy, a last state that comes after the load is never learnt.
+    missed = learned(False, last_state=False)
+    assert not all(np.array_equal(missed[kind], expected[kind]) for kind in expected)
 
 
 def test_start_up_parameters_are_read_only_and_the_others_act(rig):

@@ -147,7 +147,9 @@ class RosSettings:
     workers: int = _default('ros', 'workers')
     episode_timeout: float = _default('ros', 'episode_timeout')  # s without the last state
     stall_timeout: float = _default('ros', 'stall_timeout')  # s without a step mid-episode
-    max_reruns: int = _default('ros', 'max_reruns')  # per episode, before the run fails
+    # Re-runs of an episode before the run fails (learning online: of a genome's episodes,
+    # which a failure replays from the first).
+    max_reruns: int = _default('ros', 'max_reruns')
 
 
 @dataclass(frozen=True)

@@ -82,6 +82,7 @@ class WorkerPair:
         self.rows = []
         self.problem = None
         self.finished = False
+        self.last_state = None  # the last WorldState of the last finished episode
         self.last_progress = time.monotonic()
         self.failures = 0
 
@@ -110,6 +111,8 @@ class WorkerPair:
         request = LoadGenome.Request(genome_json=genome_json, seed=job.episode.controller_seed,
                                      learn=job.learn, epsilon=job.epsilon, bind_episode=True,
                                      episode=episode_id, keep_learned=job.position > 0)
+        if job.position > 0:
+            request.last_state = self.last_state  # the episode before's, for its last lesson
         self.load_client.call_async(request).add_done_callback(self._loaded)
 
     def _loaded(self, future):
@@ -150,6 +153,7 @@ class WorkerPair:
         self.last_progress = time.monotonic()
         if msg.done or msg.step >= self.job.episode.steps:
             self.finished = True
+            self.last_state = msg
 
     def release(self):
         """Forget the job (after it finished or failed)."""
@@ -446,7 +450,8 @@ class RosEvaluator(Evaluator):
         job.reruns += 1
         self.reruns += 1
         if job.reruns > self.max_reruns:
-            raise RuntimeError(f'an episode failed {job.reruns} times, last on {namespace}: '
+            what = "a genome's episodes (learning online)" if job.learn else 'an episode'
+            raise RuntimeError(f'{what} failed {job.reruns} times, last on {namespace}: '
                                f'{reason}')
         self.logger.warning(f're-running an episode ({reason}, on {namespace})')
         queue.append(job)
