@@ -50,6 +50,9 @@ arms:
   gnp_learned_restarts:
     kind: evolve
     config: evolve_learned_restarts.yaml
+  gnp_learned_wait_repeat:
+    kind: evolve
+    config: evolve_learned_wait_repeat.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
