@@ -23,6 +23,9 @@ arms:
   gnp_orbit:
     kind: evolve
     config: evolve.yaml
+  gnp_orbit_restarts:
+    kind: evolve
+    config: evolve_orbit_restarts.yaml
   cmaes_network:
     kind: evolve
     config: evolve_cmaes.yaml
