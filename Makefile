@@ -10,8 +10,9 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
-	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts models \
-	sensitivity exploration long-test experiment test docs fuzz soak bench lint lock clean
+	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
+	evolve-learned-validated-test models sensitivity exploration long-test experiment test \
+	docs fuzz soak bench lint lock clean
 
 all: build
 
@@ -61,11 +62,14 @@ evolve: build
 #                             30 steps, then the last processing node acts again)
 #   evolve-orbit-restarts     arm (u): the main job's orbit variant evolved again, at most 4
 #                             times, until the final pick meets the bar on its pick episodes
+#   evolve-learned-validated-test  arm (v): (t) with validation.mode: test (the finalists
+#                             ordered by how they do in the test mode)
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
 	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
-	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts
+	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
+	evolve-learned-validated-test
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \

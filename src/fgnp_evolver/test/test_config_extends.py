@@ -27,6 +27,8 @@ def test_an_arm_config_is_its_parent_and_its_one_difference():
         shipped('evolve_learned_restarts.yaml'), {'genome': {'idle_after_wait': 'repeat'}})
     assert shipped('evolve_orbit_restarts.yaml') == merge(shipped('evolve.yaml'),
                                                           {'restarts': {'runs': 4}})
+    assert shipped('evolve_learned_validated_test.yaml') == merge(
+        shipped('evolve_learned_wait_repeat.yaml'), {'validation': {'mode': 'test'}})
     # Arm (n) keeps arm (l)'s ranking and waits but has a node set of its own.
     wait = shipped('evolve_learned_wait.yaml')
     assert core['selection'] == wait['selection'] and core['validation'] == wait['validation']

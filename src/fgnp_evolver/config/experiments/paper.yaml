@@ -75,6 +75,9 @@ arms:
   gnp_learned_wait_repeat:   # (t) (r) with a judgement-only cycle's pause ending in the last
     kind: evolve             # processing node acting again, not its command blind
     config: evolve_learned_wait_repeat.yaml
+  gnp_learned_validated_test:  # (v) (t) with the validation episodes played in the test
+    kind: evolve             # mode, so the finalists are ordered by how they do there
+    config: evolve_learned_validated_test.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
