@@ -329,7 +329,8 @@ def learned_types(document):
     return types
 
 
-def _check_fits(model, behaviour):
+def check_model_fits(model, behaviour):
+    """Raise ModelError unless the model reads the behaviour's inputs and gives its outputs."""
     inputs, outputs = model.names
     want = tuple(name for name, _ in behaviour.inputs), tuple(o.name for o in behaviour.outputs)
     if (inputs, outputs) != want:
@@ -348,7 +349,7 @@ def resolve_models(document):
     from .behaviours import PURSUIT
     try:
         pursuit = resolve_model(document)
-        _check_fits(pursuit, PURSUIT)
+        check_model_fits(pursuit, PURSUIT)
     except (ModelError, JsonError) as error:
         raise GenomeError('$.fuzzy_rl.model', str(error)) from None
     models = {PURSUIT_TYPE: pursuit}
@@ -362,7 +363,7 @@ def resolve_models(document):
         behaviour = node_types.node_class(kind).behaviour
         try:
             model = _model(named.get(kind, behaviour.default_model))
-            _check_fits(model, behaviour)
+            check_model_fits(model, behaviour)
         except (ModelError, JsonError) as error:
             raise GenomeError(f'$.behaviour_models.{kind}', str(error)) from None
         models[kind] = model
@@ -381,12 +382,14 @@ def _node_class_or_none(kind):
 def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
                  speed_thresholds=PAPER_SPEED_THRESHOLDS, judgement_sets=None,
                  steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND, idle_wait=None,
-                 idle_after_wait=KEEP_COMMAND, online_learning=LEARN_EVERYWHERE):
+                 idle_after_wait=KEEP_COMMAND, online_learning=LEARN_EVERYWHERE,
+                 behaviour_models=None):
     """
     Return a genome with the paper's settings and no nodes yet (not valid until filled).
 
-    `idle`, `idle_wait` (control steps), `idle_after_wait` and `online_learning` are written
-    only when they are not the default, so genomes of the paper's reading stay as they were.
+    `idle`, `idle_wait` (control steps), `idle_after_wait`, `online_learning` and
+    `behaviour_models` (learned node type -> installed model name) are written only when
+    they are not the default, so genomes of the paper's reading stay as they were.
     """
     document = {
         'format': FORMAT, 'version': VERSION, 'nodes': [],
@@ -402,6 +405,8 @@ def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
         document['idle_after_wait'] = idle_after_wait
     if online_learning != LEARN_EVERYWHERE:
         document['online_learning'] = online_learning
+    if behaviour_models:
+        document['behaviour_models'] = dict(behaviour_models)
     return document
 
 

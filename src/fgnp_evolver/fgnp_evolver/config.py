@@ -108,7 +108,15 @@ SCHEMA = {
             # reward depends on nothing their inputs do not see (the pick and the test only:
             # evolution plays frozen).
             'online_learning': {'enum': list(ONLINE_LEARNING_MODES),
-                                'default': LEARN_EVERYWHERE}}},
+                                'default': LEARN_EVERYWHERE},
+            # Installed models of learned node types other than fuzzy_rl, by type name,
+            # written into every genome (`behaviour_models`); a type not named: its shipped
+            # `<type>_default`. Checked in validate(): a learned type, a model that fits it.
+            'behaviour_models': {'type': 'object', 'maxProperties': 100, 'default': {},
+                                 'propertyNames': {'pattern': '^[a-z][a-z0-9_]{0,63}$'},
+                                 'additionalProperties': {
+                                     'type': 'string',
+                                     'pattern': '^[A-Za-z0-9_.-]{1,100}$'}}}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
         'world': {'type': 'object', 'default': {}},
@@ -387,6 +395,11 @@ def validate(config, source='config'):
         problem = instances_problem(instances)
         if problem:
             raise ConfigError(f'{source}: genome.instances: {problem}')
+    for kind, name in genome.get('behaviour_models', {}).items():
+        problem = behaviour_model_problem(kind, name)
+        if problem:
+            raise ConfigError(f"{source}: {path_text(('genome', 'behaviour_models', kind))}: "
+                              f'{problem}')
     for kind, sets in config.get('genome', {}).get('judgement_sets', {}).items():
         problem = judgement_sets_problem(kind, sets)
         if problem:
@@ -440,6 +453,22 @@ def judgement_sets_problem(kind, sets):
         a, b, c = fuzzy_set['points']
         if not all(map(math.isfinite, (a, b, c))) or not a <= b <= c:
             return f'[{k}].points: a fuzzy set needs finite a <= b <= c, got {[a, b, c]}'
+    return None
+
+
+def behaviour_model_problem(kind, name):
+    """Say why installed model `name` cannot be learned node type `kind`'s, or None."""
+    from fgnp_controller import genome as genomes, nodes
+    try:
+        behaviour = getattr(nodes.node_class(kind), 'behaviour', None)
+    except nodes.UnknownNodeType as error:
+        return str(error)
+    if behaviour is None or kind == genomes.PURSUIT_TYPE:
+        return f"'{kind}' is not a learned node type other than fuzzy_rl"
+    try:
+        genomes.check_model_fits(genomes.installed_model(name), behaviour)
+    except (genomes.ModelError, genomes.JsonError) as error:
+        return str(error)
     return None
 
 

@@ -331,6 +331,22 @@ def test_every_genome_of_a_run_carries_where_it_learns_online():
     assert not any('online_learning' in g for g in plain)  # the default is not written
 
 
+def test_every_genome_of_a_run_carries_its_behaviour_models():
+    from fgnp_controller.interpreter import Program
+    from fgnp_evolver.optimizer import optimizer_class
+    named = {'hold_ball': 'hold_ball_default'}
+    config = small_config(genome={'behaviour_models': named,
+                                  'instances': {'ball_distance': 2, 'hold_ball': 2}})
+    population, _ = optimizer_class(config).initial_population(config)
+    assert all(g['behaviour_models'] == named for g in population)
+    children = evolve(config.changed({'generations': 1}), ConnectionCountEvaluator()).population
+    assert all(g['behaviour_models'] == named for g in children)
+    program = Program(children[0])
+    assert program.models['hold_ball'] is genomes.installed_model('hold_ball_default')
+    plain, _ = optimizer_class(small_config()).initial_population(small_config())
+    assert not any('behaviour_models' in g for g in plain)  # none named: not written
+
+
 @pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0),
                                         ('resample_top', 3)])
 def test_cmaes_refuses_the_selection_orders(key, value):
@@ -355,6 +371,18 @@ def test_cmaes_refuses_the_selection_orders(key, value):
     ({'genome': {'idle': 'stop', 'idle_wait': 30, 'idle_after_wait': 'stop'}},
      'genome.idle_after_wait'),
     ({'genome': {'online_learning': 'nowhere'}}, 'genome.online_learning'),
+    ({'genome': {'behaviour_models': {'hold_ball': 'no_such_model'}}},
+     "genome.behaviour_models.hold_ball: no installed Fuzzy-RL model 'no_such_model'"),
+    ({'genome': {'behaviour_models': {'hold_ball': 'approach_field_default'}}},
+     'genome.behaviour_models.hold_ball: a hold_ball model reads'),
+    ({'genome': {'behaviour_models': {'fuzzy_rl': 'pursuit_default'}}},
+     "behaviour_models.fuzzy_rl: 'fuzzy_rl' is not a learned node type other than fuzzy_rl"),
+    ({'genome': {'behaviour_models': {'ball_angle': 'hold_ball_default'}}},
+     "'ball_angle' is not a learned node type"),
+    ({'genome': {'behaviour_models': {'warp_drive': 'hold_ball_default'}}},
+     'genome.behaviour_models.warp_drive: .*warp_drive'),
+    ({'genome': {'behaviour_models': {'hold_ball': '../../etc/passwd'}}},
+     'genome.behaviour_models.hold_ball'),
     ({'optimizer': 'cmaes', 'genome': {'idle': 'stop'}}, "genome.idle: CMA-ES's network"),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),
