@@ -11,7 +11,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
 	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
-	evolve-learned-validated-test models sensitivity exploration long-test experiment test \
+	evolve-learned-validated-test models sensitivity exploration exploration-by-node long-test experiment test \
 	docs fuzz soak bench lint lock clean
 
 all: build
@@ -95,6 +95,12 @@ sensitivity: build
 exploration: build
 	@$(ENV) && ros2 run fgnp_evolver sensitivity \
 		--config src/fgnp_evolver/config/experiments/exploration.yaml $(ARGS)
+
+# What each learned node type's exploration costs arms (r) and (t) on the held-out episodes,
+# one type at a time greedy and frozen, into results/exploration_by_node.
+exploration-by-node: build
+	@$(ENV) && ros2 run fgnp_evolver sensitivity \
+		--config src/fgnp_evolver/config/experiments/exploration_by_node.yaml $(ARGS)
 
 # How often the runs at the bar touch a wall: 1,000 further episodes each, into
 # results/long_test.

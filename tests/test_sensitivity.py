@@ -24,7 +24,8 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
     assert result.returncode == 0, result.stderr
     document = json.loads((tmp_path / 'out' / 'sensitivity.json').read_text())
     cells = {(row['variant'], row['controller']) for row in document['rows']}
-    assert cells == {(v, c) for v in ('default', 'grip_30', 'no_exploration')
+    assert cells == {(v, c) for v in ('default', 'grip_30', 'no_exploration', 'pursuit_frozen',
+                                      'frozen')
                      for c in ('example', 'fuzzy_rl_only', 'rules')}
     # The grip changes the physics: some controller scores differently in the two worlds.
     fitness = {(row['variant'], row['controller']): row['fitness'] for row in document['rows']}
@@ -35,9 +36,15 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
     assert fitness[('default', 'rules')] == fitness[('no_exploration', 'rules')]
     assert any(fitness[('default', c)] != fitness[('no_exploration', c)]
                for c in ('example', 'fuzzy_rl_only'))
+    # Their one learned type frozen, the GNP controllers play as with learning off.
+    for controller in ('example', 'fuzzy_rl_only'):
+        assert fitness[('pursuit_frozen', controller)] == fitness[('frozen', controller)]
+    assert any(fitness[('default', c)] != fitness[('pursuit_frozen', c)]
+               for c in ('example', 'fuzzy_rl_only'))
     table = (tmp_path / 'out' / 'sensitivity.md').read_text()
     assert '| grip_30 | max_acceleration = 30.0 |' in table
     assert '| no_exploration | the default world; test mode epsilon = 0.0 |' in table
+    assert '| pursuit_frozen | the default world; test mode frozen_types = fuzzy_rl |' in table
     assert '## Fitness' in table and '## Wall-contact steps' in table
     # The same config gives the same files (no wall-clock time in them).
     again = sensitivity(shipped('sensitivity_tiny.yaml'), tmp_path / 'again', tmp_path)
@@ -62,6 +69,12 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
      'variants: {d: {online_learning: nowhere}}\n',
      'variants.d.online_learning must be one of everywhere, where_seen'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {frozen_types: [ball_angle]}}\n',
+     'variants.d.frozen_types must be a list of distinct learned node types'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {frozen_types: hold_ball}}\n',
+     'variants.d.frozen_types must be a list of distinct learned node types'),
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\n'
      'controllers: {g: {kind: arm, arm: nope, results: nowhere}}\nvariants: {d: {}}\n',
      'no finished run'),
@@ -88,7 +101,8 @@ def test_a_variant_sets_where_the_genomes_learn_online_and_only_for_itself():
     assert 'online_learning' not in _learning_where(seen, 'everywhere')  # the default
 
 
-@pytest.mark.parametrize('name', ['sensitivity.yaml', 'exploration.yaml', 'long_test.yaml'])
+@pytest.mark.parametrize('name', ['sensitivity.yaml', 'exploration.yaml',
+                                  'exploration_by_node.yaml', 'long_test.yaml'])
 def test_the_shipped_configs_resolve_against_the_committed_results(name):
     from fgnp_evolver.sensitivity import load_sensitivity, resolve_controllers
     repository = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

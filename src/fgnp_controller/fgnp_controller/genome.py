@@ -24,6 +24,8 @@ idle_after_wait     optional, with `idle_wait`: what drives after the wait in a
 online_learning     optional: where a learned node learns online in test mode: in every
                     state (`everywhere`, the default) or only where its reward depends on
                     nothing its inputs do not see (`where_seen`; `Behaviour.sees`)
+frozen_types        optional: learned node types that act greedily and learn nothing online
+                    in test mode while the others explore and learn (a diagnosis)
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
 behaviour_models    optional: learned node type -> installed model name or embedded model;
                     a type not named uses its shipped model `<type>_default`
@@ -211,6 +213,9 @@ def validate(document):
             'idle_wait' not in document:
         raise GenomeError('$.idle_after_wait', 'what drives after a wait needs idle_wait '
                           '(without one a standstill never ends)')
+    for k, kind in enumerate(document.get('frozen_types', ())):
+        if not getattr(_node_class_or_none(kind), 'learns', False):
+            raise GenomeError(f'$.frozen_types[{k}]', f"'{kind}' is not a learned node type")
     resolve_models(document)
     return document
 

@@ -86,7 +86,8 @@ class Program:
         self.context = node_types.NodeContext(
             tuple(genome['speed_levels']), tuple(genome['speed_thresholds']), sets,
             fuzzy_rl, bool(learn), float(epsilon), self.steering_gain, {}, models,
-            genome.get('online_learning', LEARN_EVERYWHERE) == LEARN_EVERYWHERE)
+            genome.get('online_learning', LEARN_EVERYWHERE) == LEARN_EVERYWHERE,
+            frozenset(genome.get('frozen_types', ())))
         nodes = genome['nodes']
         self.ids = [node['id'] for node in nodes]
         self.types = [node['type'] for node in nodes]

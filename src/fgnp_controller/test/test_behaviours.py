@@ -13,6 +13,7 @@ greedy, a decision every control step as in a GNP (`train_behaviour.figures`).
 
 import dataclasses
 import math
+import re
 
 from fgnp_controller import behaviours, genome, train_behaviour
 from fgnp_controller.fql import FuzzyQModel
@@ -330,6 +331,53 @@ def test_learning_where_seen_a_ball_node_learns_nothing_in_the_wall_band(name):
         learnt.append(program.models[name].q)
     assert not np.array_equal(learnt[0], shipped.q)
     assert np.array_equal(learnt[0], learnt[1])
+
+
+def test_a_frozen_type_plays_greedily_and_learns_nothing_while_the_others_learn():
+    from fgnp_controller.interpreter import Program
+    from fgnp_controller.episode import run_episode
+    from fgnp_sim.world import World
+    document = genome.empty_genome()
+    # hold_ball and escape_wall take turns, a step each, so both act in every episode.
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': 'hold_ball', 'time': 1, 'next': 2},
+                         {'id': 2, 'type': 'escape_wall', 'time': 1, 'next': 1}]
+    genome.validate(dict(document, frozen_types=['hold_ball']))
+    world = World()
+    start = ((0.55, 0.0, 0.0), (0.63, 0.02))  # beside the ball, 12 to 20 cm off the east wall
+
+    def played(frozen_types, learn=True):
+        program = Program(dict(document, frozen_types=frozen_types), learn=learn, epsilon=0.5)
+        states = run_episode(world, program, 5, 6, 80, poses=start)
+        return program, [(s.command_linear, s.command_angular) for s in states]
+
+    everything, _ = played([])
+    one, _ = played(['hold_ball'])
+    both, commands = played(['hold_ball', 'escape_wall'])
+    greedy, greedy_commands = played([], learn=False)
+    for kind in ('hold_ball', 'escape_wall'):
+        shipped = genome.installed_model(behaviours.BEHAVIOURS[kind].default_model)
+        assert not np.array_equal(everything.models[kind].q, shipped.q)
+        assert np.array_equal(both.models[kind].q, shipped.q)
+    assert np.array_equal(one.models['hold_ball'].q,
+                          genome.installed_model('hold_ball_default').q)
+    assert not np.array_equal(one.models['escape_wall'].q,
+                              genome.installed_model('escape_wall_default').q)
+    assert commands == greedy_commands  # every learned type frozen: the greedy play
+
+
+@pytest.mark.parametrize('frozen, words', [
+    (['ball_angle'], "frozen_types[0]: 'ball_angle' is not a learned node type"),
+    (['hold_ball', 'warp_drive'], "frozen_types[1]: 'warp_drive' is not a learned"),
+    (['hold_ball', 'hold_ball'], 'frozen_types'),
+    ('hold_ball', 'frozen_types'),
+])
+def test_frozen_types_must_be_learned_node_types(frozen, words):
+    document = genome.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': 'hold_ball', 'time': 1, 'next': 1}]
+    with pytest.raises(genome.GenomeError, match=re.escape(words)):
+        genome.validate(dict(document, frozen_types=frozen))
 
 
 def test_every_reward_reads_contact_from_the_observations():

@@ -16,9 +16,10 @@ best held-out run without a wall contact from an experiment's results directory.
 controllers play in the test mode of the config's `episodes` (epsilon-greedy, learning
 online), as the experiment's held-out test does; a variant may set the test mode's `learn`
 or `epsilon` too (the controller's setting, not the world's), so one table also shows what
-exploration and online learning do, and `online_learning` (the genome key, set in every GNP
-controller's genome for that variant: where its learned nodes learn online). No file holds a
-wall-clock time.
+exploration and online learning do, and `online_learning` and `frozen_types` (genome keys,
+set in every GNP controller's genome for that variant: where its learned nodes learn online,
+and which learned node types stay greedy and frozen, so what each one's exploration costs
+shows). No file holds a wall-clock time.
 """
 
 import copy
@@ -42,8 +43,10 @@ FIGURES = (('fitness', 'fitness', '{:.0f}'), ('wall_contacts', 'wall-contact ste
            ('mean_distance', 'mean distance to the ball (m)', '{:.3f}'))
 MAX_EPISODES = 10000
 MAX_VARIANTS = 200
-# A variant's test-mode settings (online_learning: the GNP genomes'); the rest is its world.
-MODE_KEYS = ('learn', 'epsilon', 'online_learning')
+# A variant's test-mode settings (online_learning, frozen_types: the GNP genomes'); the rest
+# is its world.
+GENOME_KEYS = ('online_learning', 'frozen_types')
+MODE_KEYS = ('learn', 'epsilon') + GENOME_KEYS
 
 
 def _positive_int(value, limit):
@@ -108,7 +111,19 @@ def _mode_problem(mapping):
     if mapping.get('online_learning', genomes.LEARN_EVERYWHERE) not in \
             genomes.ONLINE_LEARNING_MODES:
         return 'online_learning must be one of ' + ', '.join(genomes.ONLINE_LEARNING_MODES)
+    frozen = mapping.get('frozen_types', [])
+    if not isinstance(frozen, list) or len(set(map(str, frozen))) != len(frozen) or \
+            not all(isinstance(kind, str) and _learned_type(kind) for kind in frozen):
+        return 'frozen_types must be a list of distinct learned node types'
     return None
+
+
+def _learned_type(kind):
+    from fgnp_controller import nodes
+    try:
+        return getattr(nodes.node_class(kind), 'learns', False)
+    except nodes.UnknownNodeType:
+        return False
 
 
 def _learning_where(genome, mode):
@@ -116,6 +131,18 @@ def _learning_where(genome, mode):
     document = {key: value for key, value in genome.items() if key != 'online_learning'}
     if mode != genomes.LEARN_EVERYWHERE:
         document['online_learning'] = mode
+    return document
+
+
+def _with_genome_keys(genome, keys):
+    # The genome with a variant's genome keys (a copy; a default is not written).
+    document = genome
+    if 'online_learning' in keys:
+        document = _learning_where(document, keys['online_learning'])
+    if 'frozen_types' in keys:
+        document = {key: value for key, value in document.items() if key != 'frozen_types'}
+        if keys['frozen_types']:
+            document['frozen_types'] = list(keys['frozen_types'])
     return document
 
 
@@ -179,13 +206,12 @@ def run(config, evaluator, results, base=None, progress=print):
     rows = []
     for index, (variant, settings_of_variant) in enumerate(config['variants'].items(), start=1):
         test_mode, world = _split_variant(settings_of_variant)
-        where = test_mode.pop('online_learning', None)
+        keys = {key: test_mode.pop(key) for key in GENOME_KEYS if key in test_mode}
         mode = TestMode.from_mapping({**episodes_config, **test_mode})
         settings = EvaluationSettings(world=dict(world), learn=mode.learn,
                                       epsilon=float(mode.epsilon))
         names = [name for name, (genome, _) in controllers.items() if genome is not None]
-        played = [controllers[n][0] if where is None else
-                  _learning_where(controllers[n][0], where) for n in names]
+        played = [_with_genome_keys(controllers[n][0], keys) for n in names]
         scores = dict(zip(names, evaluator.evaluate(played, episodes, settings)))
         for name, (genome, _) in controllers.items():
             if genome is None:
@@ -209,7 +235,9 @@ def _setting(variant):
     test_mode, world = _split_variant(variant)
     text = ', '.join(f'{key} = {value}' for key, value in world.items()) or 'the default world'
     if test_mode:
-        text += '; test mode ' + ', '.join(f'{key} = {value}' for key, value in test_mode.items())
+        text += '; test mode ' + ', '.join(
+            f"{key} = {', '.join(value) if isinstance(value, list) else value}"
+            for key, value in test_mode.items())
     return text
 
 
@@ -223,8 +251,8 @@ def markdown(document):
              f"{episodes['count']} episodes of {episodes['steps']} steps per cell (seed "
              f"{episodes['seed']}), the same in every variant; GNP controllers in test mode "
              f'(learning online: {mode.learn}, epsilon {mode.epsilon}) unless a variant sets '
-             'learn, epsilon or online_learning. Wall-contact steps are summed over the '
-             'episodes, the other figures are means per episode.', '',
+             'learn, epsilon, online_learning or frozen_types. Wall-contact steps are summed '
+             'over the episodes, the other figures are means per episode.', '',
              '## Controllers', '']
     lines += [f'- `{name}`: {description}' for name, description in
               document['controllers'].items()]

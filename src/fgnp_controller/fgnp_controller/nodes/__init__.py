@@ -49,6 +49,7 @@ class NodeContext(NamedTuple):
     shared: dict = None  # state the nodes of one individual share, by name (None: none)
     models: dict = None  # learned node type -> its FuzzyQModel (fuzzy_rl: the pursuit model)
     learn_everywhere: bool = True  # false: learned nodes learn online only where they see
+    frozen_types: frozenset = frozenset()  # learned types that stay greedy and frozen
 
 
 class JudgementNode:

@@ -4,7 +4,8 @@ Fuzzy-RL processing nodes: a learned behaviour (`fgnp_controller.behaviours`) ru
 Greedy and frozen during evolution; epsilon-greedy and learning online from the behaviour's
 own reward when the individual learns (test mode), in the states its training episodes cover
 (not past its goal, `Behaviour.done`) and, with the genome's `online_learning: where_seen`,
-only where its reward depends on nothing its inputs do not see (`Behaviour.sees`). Every
+only where its reward depends on nothing its inputs do not see (`Behaviour.sees`); a type the
+genome lists in `frozen_types` stays greedy and frozen in test mode (a diagnosis). Every
 instance of a type in an individual shares the individual's one model of that type
 (`NodeContext.models`).
 """
@@ -26,6 +27,7 @@ class LearnedBehaviour(ProcessingNode):
         self.gain = context.steering_gain
         self.rng = None
         self.pending = None
+        self.learning = context.learn and self.type_name not in context.frozen_types
 
     def reset(self, rng):
         """Keep the episode's generator for exploration."""
@@ -39,7 +41,7 @@ class LearnedBehaviour(ProcessingNode):
         # Past its goal the node acts greedily and learns nothing: no training episode
         # starts there, so what follows says nothing about its behaviour. Nor, learning only
         # where it sees, where its reward holds what its inputs cannot tell.
-        if context.learn and not behaviour.done(observation) and (
+        if self.learning and not behaviour.done(observation) and (
                 context.learn_everywhere or behaviour.sees(observation)):
             outputs, firing = self.model.explore(x, self.rng, context.epsilon)
             change = behaviour.command(observation, outputs, self.gain)

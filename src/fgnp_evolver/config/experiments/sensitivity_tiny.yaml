@@ -10,3 +10,5 @@ variants:
   default: {}
   grip_30: {max_acceleration: 30.0}
   no_exploration: {epsilon: 0.0}
+  pursuit_frozen: {frozen_types: [fuzzy_rl]}   # the one learned type: as frozen
+  frozen: {learn: false}
