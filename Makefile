@@ -11,7 +11,7 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
 	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
-	evolve-learned-validated-test models sensitivity exploration exploration-by-node long-test experiment test \
+	evolve-learned-validated-test evolve-learned-narrow models sensitivity exploration exploration-by-node long-test experiment test \
 	docs fuzz soak bench lint lock clean
 
 all: build
@@ -64,12 +64,14 @@ evolve: build
 #                             times, until the final pick meets the bar on its pick episodes
 #   evolve-learned-validated-test  arm (v): (t) with validation.mode: test (the finalists
 #                             ordered by how they do in the test mode)
+#   evolve-learned-narrow     arm (w): (t) with hold_ball exploring among its 2 best actions,
+#                             evolved again at most 8 times
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
 	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
 	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
-	evolve-learned-validated-test
+	evolve-learned-validated-test evolve-learned-narrow
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
@@ -77,12 +79,14 @@ $(NODE_SETS): evolve-%: build
 
 # Re-train the shipped Fuzzy-RL models (fgnp_controller/models) by their recipes, seed 0
 # (shadow_ball, approach_field and stand_off last: they start from hold_ball's,
-# approach_ball's and shadow_ball's).
+# approach_ball's and shadow_ball's), and hold_ball_narrow (arm (w)'s: 2 candidates).
 models: build
 	@$(ENV) && for behaviour in pursuit approach_ball hold_ball escape_wall shadow_ball \
 			approach_field stand_off; do \
 		ros2 run fgnp_controller train_behaviour --behaviour $$behaviour --seed 0 \
-			-o src/fgnp_controller/models/$${behaviour}_default.json || exit 1; done
+			-o src/fgnp_controller/models/$${behaviour}_default.json || exit 1; done && \
+		ros2 run fgnp_controller train_behaviour --behaviour hold_ball --candidates 2 \
+			-o src/fgnp_controller/models/hold_ball_narrow.json
 
 # The claims against the world: fixed controllers across world variants
 # (config/experiments/sensitivity.yaml) into results/sensitivity.

@@ -126,9 +126,13 @@ def train(behaviour, seed=0, progress=False, **settings):
     return model
 
 
-def figures(behaviour, model, seeds, steps=300, speed=S1):
+def figures(behaviour, model, seeds, steps=300, speed=S1, epsilon=0.0):
     """
     Play greedy episodes of the behaviour from its start distribution; return its figures.
+
+    With `epsilon` above 0 they are played as in test mode: each fired rule explores among
+    its candidates with that probability (drawn from a generator of the first seed), the
+    model frozen.
 
     A decision every control step, as in a GNP; an episode stops where its reward ends it
     (approach_ball arriving, escape_wall out of the band, hold_ball losing or touching the
@@ -145,13 +149,15 @@ def figures(behaviour, model, seeds, steps=300, speed=S1):
     counts = dict.fromkeys(('arrived', 'touched', 'contact', 'escaped', 'near', 'grew',
                             'band', 'at_wall', 'kept', 'faced_away'), 0)
     angles = []
+    rng = np.random.default_rng(seeds[0]) if epsilon > 0.0 else None
     for seed in seeds:
         observation = observation_of(world, behaviour.start(world, seed))
         touched = contact = False
         played = []
         for step in range(steps):
-            change = behaviour.command(observation, model.greedy(behaviour.features(observation)),
-                                       DEFAULT_STEERING_GAIN)
+            x = behaviour.features(observation)
+            outputs = model.explore(x, rng, epsilon)[0] if rng is not None else model.greedy(x)
+            change = behaviour.command(observation, outputs, DEFAULT_STEERING_GAIN)
             state, _ = world.step(*world_command(change, speed))
             after = observation_of(world, state)
             played.append(abs(after.angle_to_ball))
@@ -220,9 +226,12 @@ def main(argv=None, behaviour_name=None):
                         help='control steps each decision holds while training')
     parser.add_argument('--speeds', type=float, nargs='+', metavar='M_PER_S',
                         help='robot speeds of a steering-only behaviour, cycled')
+    parser.add_argument('--candidates', type=int, metavar='N',
+                        help="the best actions each trained rule keeps, the ones exploring "
+                        "in test mode may try (0: every action); default: the recipe's")
     args = parser.parse_args(argv)
     behaviour = BEHAVIOURS[behaviour_name or args.behaviour]
-    settings = {key: getattr(args, key) for key in ('episodes', 'steps', 'hold')
+    settings = {key: getattr(args, key) for key in ('episodes', 'steps', 'hold', 'candidates')
                 if getattr(args, key) is not None}
     if args.speeds is not None:
         settings['speeds'] = tuple(args.speeds)
@@ -230,6 +239,9 @@ def main(argv=None, behaviour_name=None):
     if args.seed < 0 or settings.get('hold', 1) > steps or not all(
             math.isfinite(v) and 0 < v <= 2.0 for v in settings.get('speeds', (1.0,))):
         parser.error('seed must be >= 0, hold at most steps, every speed in (0, 2] m/s')
+    if not 0 <= settings.get('candidates', 0) <= len(behaviour.actions):
+        parser.error(f'candidates must be 0 to {len(behaviour.actions)} (the actions of '
+                     f'{behaviour.name})')
     model = train(behaviour, args.seed, progress=sys.stderr.isatty(), **settings)
     model.training['command'] = ' '.join([f'ros2 run fgnp_controller {prog}'] + list(
         argv if argv is not None else sys.argv[1:]))

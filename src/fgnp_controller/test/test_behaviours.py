@@ -89,6 +89,24 @@ def test_hold_ball_keeps_beside_the_ball_without_touching_it(trained):
     assert after['grew'] <= 0.02 and after['touched'] == 0.0
 
 
+def test_hold_ball_narrow_is_the_recipe_exploring_among_two_and_grows_the_distance_less(trained):
+    # hold_ball_narrow: hold_ball's recipe with `--candidates 2`, the same greedy policy.
+    narrow = genome.installed_model('hold_ball_narrow')
+    default = genome.installed_model('hold_ball_default')
+    kept = trained['hold_ball'].copy()
+    kept.keep_best(2)
+    assert np.array_equal(narrow.q, trained['hold_ball'].q)
+    assert narrow.candidates == kept.candidates != default.candidates
+    assert '--candidates 2' in narrow.training['command'] and narrow.training['candidates'] == 2
+    # Bar, exploring at epsilon 0.05 as in test mode: the distance grows on under 3/4 of the
+    # steps it grows on with 3 candidates (measured: 4.5 % against 7.6 %), and it holds as
+    # greedy play does (within 10 cm on 80 % of the steps, no touch).
+    explored = {name: figures(behaviours.HOLD_BALL, model, HELD_OUT_SEEDS, epsilon=0.05)
+                for name, model in (('narrow', narrow), ('default', default))}
+    assert explored['narrow']['grew'] < 0.75 * explored['default']['grew']
+    assert explored['narrow']['near'] >= 0.8 and explored['narrow']['touched'] == 0.0
+
+
 def test_escape_wall_turns_away_and_leaves_the_band(trained):
     behaviour = behaviours.ESCAPE_WALL
     before = figures(behaviour, untrained_model(behaviour), HELD_OUT_SEEDS)
@@ -420,3 +438,17 @@ def test_a_genome_can_embed_a_behaviour_model():
     document['behaviour_models'] = {'escape_wall': model.to_dict()}
     assert np.array_equal(genome.resolve_models(genome.validate(document))['escape_wall'].q,
                           model.q)
+
+
+@pytest.mark.parametrize('argv, words', [
+    (['--behaviour', 'hold_ball', '--candidates', '19'], 'candidates must be 0 to 18'),
+    (['--behaviour', 'hold_ball', '--candidates', '-1'], 'candidates must be 0 to 18'),
+    (['--behaviour', 'hold_ball', '--seed', '-3'], 'seed must be >= 0'),
+])
+def test_the_trainer_refuses_settings_it_cannot_train_with_one_line(tmp_path, capsys, argv,
+                                                                  words):
+    output = tmp_path / 'model.json'
+    with pytest.raises(SystemExit) as stopped:
+        train_behaviour.main(argv + ['-o', str(output)])
+    assert stopped.value.code == 2 and words in capsys.readouterr().err
+    assert not output.exists()

@@ -78,6 +78,9 @@ arms:
   gnp_learned_validated_test:  # (v) (t) with the validation episodes played in the test
     kind: evolve             # mode, so the finalists are ordered by how they do there
     config: evolve_learned_validated_test.yaml
+  gnp_learned_narrow:        # (w) (t) with hold_ball exploring among its 2 best actions in
+    kind: evolve             # test mode, evolved again at most 8 times
+    config: evolve_learned_narrow.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
