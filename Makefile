@@ -11,8 +11,8 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
 	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
-	evolve-learned-validated-test evolve-learned-narrow models sensitivity exploration exploration-by-node long-test experiment test \
-	docs fuzz soak bench lint lock clean
+	evolve-learned-validated-test evolve-learned-narrow models sensitivity exploration \
+	exploration-by-node long-test experiment test docs fuzz soak bench lint lock clean
 
 all: build
 
@@ -86,7 +86,7 @@ models: build
 		ros2 run fgnp_controller train_behaviour --behaviour $$behaviour --seed 0 \
 			-o src/fgnp_controller/models/$${behaviour}_default.json || exit 1; done && \
 		ros2 run fgnp_controller train_behaviour --behaviour hold_ball --candidates 2 \
-			-o src/fgnp_controller/models/hold_ball_narrow.json
+			--seed 0 -o src/fgnp_controller/models/hold_ball_narrow.json
 
 # The claims against the world: fixed controllers across world variants
 # (config/experiments/sensitivity.yaml) into results/sensitivity.

@@ -44,7 +44,7 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
     table = (tmp_path / 'out' / 'sensitivity.md').read_text()
     assert '| grip_30 | max_acceleration = 30.0 |' in table
     assert '| no_exploration | the default world; test mode epsilon = 0.0 |' in table
-    assert '| pursuit_frozen | the default world; test mode frozen_types = fuzzy_rl |' in table
+    assert '| pursuit_frozen | the default world; test mode frozen_types = [fuzzy_rl] |' in table
     assert '## Fitness' in table and '## Wall-contact steps' in table
     # The same config gives the same files (no wall-clock time in them).
     again = sensitivity(shipped('sensitivity_tiny.yaml'), tmp_path / 'again', tmp_path)
@@ -75,6 +75,12 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
      'variants: {d: {frozen_types: hold_ball}}\n',
      'variants.d.frozen_types must be a list of distinct learned node types'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10, frozen_types: [hold_ball]}\n'
+     'controllers: {r: {kind: rules}}\nvariants: {d: {}}\n',
+     'episodes.frozen_types: a genome key, set in a variant'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10, online_learning: where_seen}\n'
+     'controllers: {r: {kind: rules}}\nvariants: {d: {}}\n',
+     'episodes.online_learning: a genome key, set in a variant'),
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\n'
      'controllers: {g: {kind: arm, arm: nope, results: nowhere}}\nvariants: {d: {}}\n',
      'no finished run'),

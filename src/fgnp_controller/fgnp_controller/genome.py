@@ -160,7 +160,8 @@ def validate(document):
 
     Structure comes from the JSON Schema, then the graph: exactly one start node, unique ids,
     known types, the right branch count, connections to existing non-start nodes, fuzzy sets
-    in order, speed thresholds matching the levels, and a Fuzzy-RL model that resolves.
+    in order, speed thresholds matching the levels, learned types in `frozen_types`, and
+    Fuzzy-RL models that resolve.
     """
     try:
         check_plain(document)

@@ -128,11 +128,11 @@ def train(behaviour, seed=0, progress=False, **settings):
 
 def figures(behaviour, model, seeds, steps=300, speed=S1, epsilon=0.0):
     """
-    Play greedy episodes of the behaviour from its start distribution; return its figures.
+    Play episodes of the behaviour from its start distribution; return its figures.
 
-    With `epsilon` above 0 they are played as in test mode: each fired rule explores among
-    its candidates with that probability (drawn from a generator of the first seed), the
-    model frozen.
+    Greedy; with `epsilon` in (0, 1] as in test mode but frozen: each fired rule explores
+    among its candidates with that probability, drawn from a generator of the episode's seed
+    of its own (not the start's).
 
     A decision every control step, as in a GNP; an episode stops where its reward ends it
     (approach_ball arriving, escape_wall out of the band, hold_ball losing or touching the
@@ -148,9 +148,12 @@ def figures(behaviour, model, seeds, steps=300, speed=S1, epsilon=0.0):
     world = World(behaviour.world)
     counts = dict.fromkeys(('arrived', 'touched', 'contact', 'escaped', 'near', 'grew',
                             'band', 'at_wall', 'kept', 'faced_away'), 0)
+    if not 0.0 <= epsilon <= 1.0:  # NaN too
+        raise ValueError(f'epsilon must be in [0, 1], got {epsilon}')
     angles = []
-    rng = np.random.default_rng(seeds[0]) if epsilon > 0.0 else None
     for seed in seeds:
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1,))) \
+            if epsilon > 0.0 else None
         observation = observation_of(world, behaviour.start(world, seed))
         touched = contact = False
         played = []
@@ -227,7 +230,7 @@ def main(argv=None, behaviour_name=None):
     parser.add_argument('--speeds', type=float, nargs='+', metavar='M_PER_S',
                         help='robot speeds of a steering-only behaviour, cycled')
     parser.add_argument('--candidates', type=int, metavar='N',
-                        help="the best actions each trained rule keeps, the ones exploring "
+                        help='the best actions each trained rule keeps, the ones exploring '
                         "in test mode may try (0: every action); default: the recipe's")
     args = parser.parse_args(argv)
     behaviour = BEHAVIOURS[behaviour_name or args.behaviour]

@@ -99,7 +99,7 @@ def test_hold_ball_narrow_is_the_recipe_exploring_among_two_and_grows_the_distan
     assert narrow.candidates == kept.candidates != default.candidates
     assert '--candidates 2' in narrow.training['command'] and narrow.training['candidates'] == 2
     # Bar, exploring at epsilon 0.05 as in test mode: the distance grows on under 3/4 of the
-    # steps it grows on with 3 candidates (measured: 4.5 % against 7.6 %), and it holds as
+    # steps it grows on with 3 candidates (measured: 3.8 % against 7.1 %), and it holds as
     # greedy play does (within 10 cm on 80 % of the steps, no touch).
     explored = {name: figures(behaviours.HOLD_BALL, model, HELD_OUT_SEEDS, epsilon=0.05)
                 for name, model in (('narrow', narrow), ('default', default))}
@@ -445,8 +445,8 @@ def test_a_genome_can_embed_a_behaviour_model():
     (['--behaviour', 'hold_ball', '--candidates', '-1'], 'candidates must be 0 to 18'),
     (['--behaviour', 'hold_ball', '--seed', '-3'], 'seed must be >= 0'),
 ])
-def test_the_trainer_refuses_settings_it_cannot_train_with_one_line(tmp_path, capsys, argv,
-                                                                  words):
+def test_the_trainer_refuses_settings_it_cannot_train_with_one_line(
+        tmp_path, capsys, argv, words):
     output = tmp_path / 'model.json'
     with pytest.raises(SystemExit) as stopped:
         train_behaviour.main(argv + ['-o', str(output)])

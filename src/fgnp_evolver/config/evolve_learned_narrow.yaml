@@ -6,8 +6,8 @@
 # five runs 663 to 1,354 an episode, nearly all of it Algorithm 1's moving-away penalty (make
 # exploration-by-node), and 8 of (t)'s 11 missed picks touched no wall on their pick episodes and
 # missed the bar by fitness alone (2,443 to 3,933). hold_ball alone from its own starts,
-# exploring at epsilon 0.05: the distance grows on 4.5 % of the steps, 7.6 % with 3 candidates
-# (greedy 0.4 %). Evolution plays greedy and frozen, so evolutions 0 to 3 of a seed are (t)'s,
+# exploring at epsilon 0.05: the distance grows on 3.8 % of the steps, 7.1 % with 3 candidates
+# (greedy 1 %). Evolution plays greedy and frozen, so evolutions 0 to 3 of a seed are (t)'s,
 # and only the test-mode pick and held-out play differ; evolutions 4 to 7 are new (restart
 # seeds), for the seeds whose first four picks all miss the bar.
 #   ros2 run fgnp_evolver evolve --config <share>/config/evolve_learned_narrow.yaml

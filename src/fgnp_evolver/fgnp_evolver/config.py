@@ -363,6 +363,9 @@ def validate(config, source='config'):
             if config.get('selection', {}).get(key):
                 raise ConfigError(f'{source}: selection.{key}: CMA-ES ranks by the fitness '
                                   'alone; it needs Algorithm 2 (optimizer gnp)')
+        if genome.get('behaviour_models'):
+            raise ConfigError(f"{source}: genome.behaviour_models: CMA-ES's network node has no "
+                              'learned nodes to run them; it needs optimizer gnp')
         if genome.get('idle', KEEP_COMMAND) != KEEP_COMMAND or genome.get('idle_wait'):
             raise ConfigError(f"{source}: genome.idle: CMA-ES's network node gives a command "
                               'every step, so it has no idle step; it needs optimizer gnp')
@@ -397,6 +400,8 @@ def validate(config, source='config'):
             raise ConfigError(f'{source}: genome.instances: {problem}')
     for kind, name in genome.get('behaviour_models', {}).items():
         problem = behaviour_model_problem(kind, name)
+        if not problem and instances is not None and not instances.get(kind):
+            problem = f'no {kind} node in genome.instances to run it'
         if problem:
             raise ConfigError(f"{source}: {path_text(('genome', 'behaviour_models', kind))}: "
                               f'{problem}')

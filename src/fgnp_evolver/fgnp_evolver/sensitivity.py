@@ -71,6 +71,10 @@ def load_sensitivity(path):
     problem = _mode_problem(episodes)
     if problem:
         raise ConfigError(f'{path}: episodes.{problem}')
+    for key in GENOME_KEYS:
+        if key in episodes:
+            raise ConfigError(f'{path}: episodes.{key}: a genome key, set in a variant (the '
+                              "episodes' test mode is learn and epsilon)")
     controllers = config['controllers']
     if not isinstance(controllers, dict) or not controllers:
         raise ConfigError(f'{path}: controllers must name at least one controller')
@@ -236,7 +240,7 @@ def _setting(variant):
     text = ', '.join(f'{key} = {value}' for key, value in world.items()) or 'the default world'
     if test_mode:
         text += '; test mode ' + ', '.join(
-            f"{key} = {', '.join(value) if isinstance(value, list) else value}"
+            f"{key} = {'[' + ', '.join(value) + ']' if isinstance(value, list) else value}"
             for key, value in test_mode.items())
     return text
 

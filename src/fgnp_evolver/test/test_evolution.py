@@ -334,7 +334,7 @@ def test_every_genome_of_a_run_carries_where_it_learns_online():
 def test_every_genome_of_a_run_carries_its_behaviour_models():
     from fgnp_controller.interpreter import Program
     from fgnp_evolver.optimizer import optimizer_class
-    named = {'hold_ball': 'hold_ball_default'}
+    named = {'hold_ball': 'hold_ball_narrow'}
     config = small_config(genome={'behaviour_models': named,
                                   'instances': {'ball_distance': 2, 'hold_ball': 2}})
     population, _ = optimizer_class(config).initial_population(config)
@@ -342,7 +342,8 @@ def test_every_genome_of_a_run_carries_its_behaviour_models():
     children = evolve(config.changed({'generations': 1}), ConnectionCountEvaluator()).population
     assert all(g['behaviour_models'] == named for g in children)
     program = Program(children[0])
-    assert program.models['hold_ball'] is genomes.installed_model('hold_ball_default')
+    assert program.models['hold_ball'] is genomes.installed_model('hold_ball_narrow')
+    assert program.models['hold_ball'] is not genomes.installed_model('hold_ball_default')
     plain, _ = optimizer_class(small_config()).initial_population(small_config())
     assert not any('behaviour_models' in g for g in plain)  # none named: not written
 
@@ -383,6 +384,11 @@ def test_cmaes_refuses_the_selection_orders(key, value):
      'genome.behaviour_models.warp_drive: .*warp_drive'),
     ({'genome': {'behaviour_models': {'hold_ball': '../../etc/passwd'}}},
      'genome.behaviour_models.hold_ball'),
+    ({'genome': {'instances': {'ball_distance': 2, 'escape_wall': 1},
+                 'behaviour_models': {'hold_ball': 'hold_ball_narrow'}}},
+     'genome.behaviour_models.hold_ball: no hold_ball node in genome.instances'),
+    ({'optimizer': 'cmaes', 'genome': {'behaviour_models': {'hold_ball': 'hold_ball_narrow'}}},
+     "genome.behaviour_models: CMA-ES's network node has no learned nodes"),
     ({'optimizer': 'cmaes', 'genome': {'idle': 'stop'}}, "genome.idle: CMA-ES's network"),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),
