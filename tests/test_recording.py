@@ -212,10 +212,12 @@ def test_run_record_beside_a_running_simulator_holds_every_state_it_answered(
     def spin(timeout):
         executor.spin_once(timeout_sec=timeout)
     wait_for(lambda: len(states) > 30, 'the running simulator', spin)
+    # No reset while it joins: on a loaded machine its first state can take longer than the
+    # default idle_reset (2 s) to come, and it would start an episode of its own (seen once).
     controller = processes.start(
         'ros2', 'run', 'fgnp_controller', 'run', '--genome',
         os.path.join(REPO, 'results', 'paper', 'best.json'), '--record', str(bag),
-        '--ros-args', '-r', '__ns:=/rec4')
+        '--ros-args', '-r', '__ns:=/rec4', '-p', 'idle_reset:=60.0')
     wait_for(lambda: any(s.command.linear.x != 0.0 for s in states[-5:]),
              'the controller driving', spin, timeout=60)
     count = len(states)
