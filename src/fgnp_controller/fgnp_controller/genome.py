@@ -215,7 +215,7 @@ def validate(document):
         raise GenomeError('$.idle_after_wait', 'what drives after a wait needs idle_wait '
                           '(without one a standstill never ends)')
     for k, kind in enumerate(document.get('frozen_types', ())):
-        if not getattr(_node_class_or_none(kind), 'learns', False):
+        if not is_learned_type(kind):
             raise GenomeError(f'$.frozen_types[{k}]', f"'{kind}' is not a learned node type")
     resolve_models(document)
     return document
@@ -374,6 +374,11 @@ def resolve_models(document):
             raise GenomeError(f'$.behaviour_models.{kind}', str(error)) from None
         models[kind] = model
     return models
+
+
+def is_learned_type(kind):
+    """Tell whether `kind` names a learned node type (one that explores and learns online)."""
+    return getattr(_node_class_or_none(kind), 'learns', False)
 
 
 def _node_class_or_none(kind):

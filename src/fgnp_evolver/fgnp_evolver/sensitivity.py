@@ -117,17 +117,9 @@ def _mode_problem(mapping):
         return 'online_learning must be one of ' + ', '.join(genomes.ONLINE_LEARNING_MODES)
     frozen = mapping.get('frozen_types', [])
     if not isinstance(frozen, list) or len(set(map(str, frozen))) != len(frozen) or \
-            not all(isinstance(kind, str) and _learned_type(kind) for kind in frozen):
+            not all(isinstance(kind, str) and genomes.is_learned_type(kind) for kind in frozen):
         return 'frozen_types must be a list of distinct learned node types'
     return None
-
-
-def _learned_type(kind):
-    from fgnp_controller import nodes
-    try:
-        return getattr(nodes.node_class(kind), 'learns', False)
-    except nodes.UnknownNodeType:
-        return False
 
 
 def _learning_where(genome, mode):
