@@ -11,8 +11,10 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
 	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
-	evolve-learned-validated-test evolve-learned-narrow models sensitivity exploration \
-	exploration-by-node long-test experiment test docs fuzz soak bench lint lock clean
+	evolve-learned-validated-test evolve-learned-narrow evolve-learned-stop-at-goal models \
+	sensitivity exploration \
+	exploration-by-node stop-at-goal long-test experiment test docs fuzz soak bench lint lock \
+	clean
 
 all: build
 
@@ -66,12 +68,14 @@ evolve: build
 #                             ordered by how they do in the test mode)
 #   evolve-learned-narrow     arm (w): (t) with hold_ball exploring among its 2 best actions,
 #                             evolved again at most 8 times
+#   evolve-learned-stop-at-goal  arm (x): (w) with approach_field standing still once it has
+#                             arrived within 12 cm of the ball
 NODE_SETS := evolve-paper evolve-learned evolve-learned-steady evolve-learned-field \
 	evolve-learned-judged evolve-learned-resampled evolve-learned-stop evolve-learned-wait \
 	evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
 	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
-	evolve-learned-validated-test evolve-learned-narrow
+	evolve-learned-validated-test evolve-learned-narrow evolve-learned-stop-at-goal
 
 $(NODE_SETS): evolve-%: build
 	@$(ENV) && ros2 run fgnp_evolver evolve \
@@ -105,6 +109,13 @@ exploration: build
 exploration-by-node: build
 	@$(ENV) && ros2 run fgnp_evolver sensitivity \
 		--config src/fgnp_evolver/config/experiments/exploration_by_node.yaml $(ARGS)
+
+# What approach_field does past its goal: arms (r) and (t) on the same 100 held-out episodes
+# with it standing still once it has arrived (genome key stop_at_goal), and as they run ->
+# results/stop_at_goal (config/experiments/stop_at_goal.yaml).
+stop-at-goal: build
+	@$(ENV) && ros2 run fgnp_evolver sensitivity \
+		--config src/fgnp_evolver/config/experiments/stop_at_goal.yaml $(ARGS)
 
 # How often the runs at the bar touch a wall: 1,000 further episodes each, into
 # results/long_test.

@@ -75,6 +75,9 @@ def test_a_tiny_run_writes_every_cell(tmp_path):
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
      'variants: {d: {frozen_types: hold_ball}}\n',
      'variants.d.frozen_types must be a list of distinct learned node types'),
+    ('name: x\nepisodes: {seed: 1, count: 1, steps: 10}\ncontrollers: {r: {kind: rules}}\n'
+     'variants: {d: {stop_at_goal: [fuzzy_rl]}}\n',
+     'variants.d.stop_at_goal must be a list of distinct learned node types with a goal'),
     ('name: x\nepisodes: {seed: 1, count: 1, steps: 10, frozen_types: [hold_ball]}\n'
      'controllers: {r: {kind: rules}}\nvariants: {d: {}}\n',
      'episodes.frozen_types: a genome key, set in a variant'),
@@ -107,8 +110,21 @@ def test_a_variant_sets_where_the_genomes_learn_online_and_only_for_itself():
     assert 'online_learning' not in _learning_where(seen, 'everywhere')  # the default
 
 
+def test_a_variant_names_the_types_that_stop_at_their_goal_for_itself_alone():
+    from fgnp_controller import genome as genomes
+    from fgnp_evolver.sensitivity import _split_variant, _with_genome_keys
+    mode, world = _split_variant({'stop_at_goal': ['approach_field'], 'friction': 0.5})
+    assert mode == {'stop_at_goal': ['approach_field']} and world == {'friction': 0.5}
+    document = genomes.empty_genome()
+    stopping = _with_genome_keys(document, mode)
+    assert stopping['stop_at_goal'] == ['approach_field'] and 'stop_at_goal' not in document
+    assert 'stop_at_goal' not in _with_genome_keys(stopping, {'stop_at_goal': []})
+    assert _with_genome_keys(stopping, {})['stop_at_goal'] == ['approach_field']
+
+
 @pytest.mark.parametrize('name', ['sensitivity.yaml', 'exploration.yaml',
-                                  'exploration_by_node.yaml', 'long_test.yaml'])
+                                  'exploration_by_node.yaml', 'stop_at_goal.yaml',
+                                  'long_test.yaml'])
 def test_the_shipped_configs_resolve_against_the_committed_results(name):
     from fgnp_evolver.sensitivity import load_sensitivity, resolve_controllers
     repository = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

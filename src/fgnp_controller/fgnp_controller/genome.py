@@ -26,6 +26,9 @@ online_learning     optional: where a learned node learns online in test mode: i
                     nothing its inputs do not see (`where_seen`; `Behaviour.sees`)
 frozen_types        optional: learned node types that act greedily and learn nothing online
                     in test mode while the others explore and learn (a diagnosis)
+stop_at_goal        optional: learned node types that command a stop (0 m/s, no turn)
+                    where their behaviour's goal is reached (`Behaviour.done`), instead of
+                    acting there by rules no training episode fired
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
 behaviour_models    optional: learned node type -> installed model name or embedded model;
                     a type not named uses its shipped model `<type>_default`
@@ -160,8 +163,8 @@ def validate(document):
 
     Structure comes from the JSON Schema, then the graph: exactly one start node, unique ids,
     known types, the right branch count, connections to existing non-start nodes, fuzzy sets
-    in order, speed thresholds matching the levels, learned types in `frozen_types`, and
-    Fuzzy-RL models that resolve.
+    in order, speed thresholds matching the levels, learned types in `frozen_types`, learned
+    types with a goal in `stop_at_goal`, and Fuzzy-RL models that resolve.
     """
     try:
         check_plain(document)
@@ -217,6 +220,10 @@ def validate(document):
     for k, kind in enumerate(document.get('frozen_types', ())):
         if not is_learned_type(kind):
             raise GenomeError(f'$.frozen_types[{k}]', f"'{kind}' is not a learned node type")
+    for k, kind in enumerate(document.get('stop_at_goal', ())):
+        if not has_goal(kind):
+            raise GenomeError(f'$.stop_at_goal[{k}]', f"'{kind}' is not a learned node type "
+                              'with a goal (the pursuit node has none)')
     resolve_models(document)
     return document
 
@@ -381,6 +388,12 @@ def is_learned_type(kind):
     return getattr(_node_class_or_none(kind), 'learns', False)
 
 
+def has_goal(kind):
+    """Tell whether `kind` names a learned node type whose behaviour has a goal state."""
+    has = getattr(_node_class_or_none(kind), 'has_goal', None)
+    return is_learned_type(kind) and has is not None and has()
+
+
 def _node_class_or_none(kind):
     try:
         return node_types.node_class(kind)
@@ -394,13 +407,14 @@ def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
                  speed_thresholds=PAPER_SPEED_THRESHOLDS, judgement_sets=None,
                  steering_gain=DEFAULT_STEERING_GAIN, idle=KEEP_COMMAND, idle_wait=None,
                  idle_after_wait=KEEP_COMMAND, online_learning=LEARN_EVERYWHERE,
-                 behaviour_models=None):
+                 behaviour_models=None, stop_at_goal=()):
     """
     Return a genome with the paper's settings and no nodes yet (not valid until filled).
 
-    `idle`, `idle_wait` (control steps), `idle_after_wait`, `online_learning` and
-    `behaviour_models` (learned node type -> installed model name) are written only when
-    they are not the default, so genomes of the paper's reading stay as they were.
+    `idle`, `idle_wait` (control steps), `idle_after_wait`, `online_learning`,
+    `behaviour_models` (learned node type -> installed model name) and `stop_at_goal`
+    (learned node types) are written only when they are not the default, so genomes of the
+    paper's reading stay as they were.
     """
     document = {
         'format': FORMAT, 'version': VERSION, 'nodes': [],
@@ -418,6 +432,8 @@ def empty_genome(model=DEFAULT_MODEL, speed_levels=PAPER_SPEED_LEVELS,
         document['online_learning'] = online_learning
     if behaviour_models:
         document['behaviour_models'] = dict(behaviour_models)
+    if stop_at_goal:
+        document['stop_at_goal'] = list(stop_at_goal)
     return document
 
 

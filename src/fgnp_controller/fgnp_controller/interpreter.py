@@ -87,7 +87,8 @@ class Program:
             tuple(genome['speed_levels']), tuple(genome['speed_thresholds']), sets,
             fuzzy_rl, bool(learn), float(epsilon), self.steering_gain, {}, models,
             genome.get('online_learning', LEARN_EVERYWHERE) == LEARN_EVERYWHERE,
-            frozenset(genome.get('frozen_types', ())))
+            frozenset(genome.get('frozen_types', ())),
+            frozenset(genome.get('stop_at_goal', ())))
         nodes = genome['nodes']
         self.ids = [node['id'] for node in nodes]
         self.types = [node['type'] for node in nodes]

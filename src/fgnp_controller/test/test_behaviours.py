@@ -384,18 +384,62 @@ def test_a_frozen_type_plays_greedily_and_learns_nothing_while_the_others_learn(
     assert commands == greedy_commands  # every learned type frozen: the greedy play
 
 
-@pytest.mark.parametrize('frozen, words', [
-    (['ball_angle'], "frozen_types[0]: 'ball_angle' is not a learned node type"),
-    (['hold_ball', 'warp_drive'], "frozen_types[1]: 'warp_drive' is not a learned"),
-    (['hold_ball', 'hold_ball'], 'frozen_types'),
-    ('hold_ball', 'frozen_types'),
+def test_a_type_that_stops_at_its_goal_stands_still_there_and_acts_as_before_elsewhere():
+    from fgnp_controller.interpreter import Program
+    from fgnp_controller.episode import run_episode
+    from fgnp_sim.world import World
+    document = genome.empty_genome()
+    document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
+                         {'id': 1, 'type': 'approach_field', 'time': 1, 'next': 1}]
+    stopping = dict(document, stop_at_goal=['approach_field'])
+    assert genome.validate(stopping)['stop_at_goal'] == ['approach_field']
+
+    def played(doc, poses, learn=False):
+        world = World()
+        states = run_episode(world, Program(doc, learn=learn, epsilon=0.05), 3, 4, 60,
+                             poses=poses)
+        return world, states
+
+    # Beside the ball (10 cm, facing it) the approach has arrived: with the key it stands
+    # still and never touches the ball; without it, it drives on at S1 into the ball.
+    beside = ((0.0, 0.0, 0.0), (0.10, 0.0))
+    world, states = played(stopping, beside)
+    assert {(s.command_linear, s.command_angular) for s in states[1:]} == {(0.0, 0.0)}
+    assert (states[-1].ball_x, states[-1].ball_y) == (0.10, 0.0)
+    _, driven = played(document, beside)
+    assert driven[1].command_linear == pytest.approx(behaviours.S1)
+    assert abs(driven[-1].ball_x - 0.10) > 0.01  # pushed
+    # From 60 cm it approaches as before, exploring and learning too, until it arrives.
+    far = ((-0.5, 0.1, 0.0), (0.1, 0.1))
+    for learn in (False, True):
+        _, plain = played(document, far, learn)
+        _, stopped = played(stopping, far, learn)
+        arrival = next(k for k, s in enumerate(plain)
+                       if math.hypot(s.ball_x - s.robot_x, s.ball_y - s.robot_y)
+                       < behaviours.ARRIVED)
+        assert [s.command_linear for s in plain[:arrival + 1]] == \
+            [s.command_linear for s in stopped[:arrival + 1]]
+        assert stopped[-1].command_linear == 0.0 and plain[-1].command_linear > 0.0
+
+
+@pytest.mark.parametrize('key, kinds, words', [
+    ('frozen_types', ['ball_angle'], "frozen_types[0]: 'ball_angle' is not a learned node type"),
+    ('frozen_types', ['hold_ball', 'warp_drive'], "frozen_types[1]: 'warp_drive' is not a"),
+    ('frozen_types', ['hold_ball', 'hold_ball'], 'frozen_types'),
+    ('frozen_types', 'hold_ball', 'frozen_types'),
+    ('stop_at_goal', ['fuzzy_rl'],
+     "stop_at_goal[0]: 'fuzzy_rl' is not a learned node type with a goal"),
+    ('stop_at_goal', ['hold_ball', 'ball_angle'], "stop_at_goal[1]: 'ball_angle' is not a"),
+    ('stop_at_goal', ['hold_ball', 'hold_ball'], 'stop_at_goal'),
+    ('stop_at_goal', 'hold_ball', 'stop_at_goal'),
 ])
-def test_frozen_types_must_be_learned_node_types(frozen, words):
+def test_the_lists_of_learned_types_name_learned_types(key, kinds, words):
+    # frozen_types: any learned type; stop_at_goal: one whose behaviour has a goal.
     document = genome.empty_genome()
     document['nodes'] = [{'id': 0, 'type': 'start', 'next': 1},
                          {'id': 1, 'type': 'hold_ball', 'time': 1, 'next': 1}]
     with pytest.raises(genome.GenomeError, match=re.escape(words)):
-        genome.validate(dict(document, frozen_types=frozen))
+        genome.validate(dict(document, **{key: kinds}))
 
 
 def test_every_reward_reads_contact_from_the_observations():

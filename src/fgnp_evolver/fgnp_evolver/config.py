@@ -116,7 +116,13 @@ SCHEMA = {
                                  'propertyNames': {'pattern': '^[a-z][a-z0-9_]{0,63}$'},
                                  'additionalProperties': {
                                      'type': 'string',
-                                     'pattern': '^[A-Za-z0-9_.-]{1,100}$'}}}},
+                                     'pattern': '^[A-Za-z0-9_.-]{1,100}$'}},
+            # Learned node types that stand still past their goal (`stop_at_goal`), in every
+            # genome. Checked in validate(): learned types with a goal and instances.
+            'stop_at_goal': {'type': 'array', 'maxItems': 100, 'uniqueItems': True,
+                             'default': [],
+                             'items': {'type': 'string',
+                                       'pattern': '^[a-z][a-z0-9_]{0,63}$'}}}},
         # The simulator's settings (fgnp_sim WorldConfig) every backend plays and scores
         # in; absent or empty: its defaults. Checked against WorldConfig in validate().
         'world': {'type': 'object', 'default': {}},
@@ -363,9 +369,10 @@ def validate(config, source='config'):
             if config.get('selection', {}).get(key):
                 raise ConfigError(f'{source}: selection.{key}: CMA-ES ranks by the fitness '
                                   'alone; it needs Algorithm 2 (optimizer gnp)')
-        if genome.get('behaviour_models'):
-            raise ConfigError(f"{source}: genome.behaviour_models: CMA-ES's network node has no "
-                              'learned nodes to run them; it needs optimizer gnp')
+        for key in ('behaviour_models', 'stop_at_goal'):
+            if genome.get(key):
+                raise ConfigError(f"{source}: genome.{key}: CMA-ES's network node has no "
+                                  'learned nodes; it needs optimizer gnp')
         if genome.get('idle', KEEP_COMMAND) != KEEP_COMMAND or genome.get('idle_wait'):
             raise ConfigError(f"{source}: genome.idle: CMA-ES's network node gives a command "
                               'every step, so it has no idle step; it needs optimizer gnp')
@@ -404,6 +411,11 @@ def validate(config, source='config'):
             problem = f'no {kind} node in genome.instances to run it'
         if problem:
             raise ConfigError(f"{source}: {path_text(('genome', 'behaviour_models', kind))}: "
+                              f'{problem}')
+    for k, kind in enumerate(genome.get('stop_at_goal', ())):
+        problem = stop_at_goal_problem(kind, instances)
+        if problem:
+            raise ConfigError(f"{source}: {path_text(('genome', 'stop_at_goal', k))}: "
                               f'{problem}')
     for kind, sets in config.get('genome', {}).get('judgement_sets', {}).items():
         problem = judgement_sets_problem(kind, sets)
@@ -474,6 +486,16 @@ def behaviour_model_problem(kind, name):
         genomes.check_model_fits(genomes.installed_model(name), behaviour)
     except (genomes.ModelError, genomes.JsonError) as error:
         return str(error)
+    return None
+
+
+def stop_at_goal_problem(kind, instances):
+    """Say why node type `kind` cannot stand still past its goal in a run, or None."""
+    from fgnp_controller import genome as genomes
+    if not genomes.has_goal(kind):
+        return f"'{kind}' is not a learned node type with a goal (the pursuit node has none)"
+    if instances is not None and not instances.get(kind):
+        return f'no {kind} node in genome.instances'
     return None
 
 

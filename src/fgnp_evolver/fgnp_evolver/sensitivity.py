@@ -16,10 +16,11 @@ best held-out run without a wall contact from an experiment's results directory.
 controllers play in the test mode of the config's `episodes` (epsilon-greedy, learning
 online), as the experiment's held-out test does; a variant may set the test mode's `learn`
 or `epsilon` too (the controller's setting, not the world's), so one table also shows what
-exploration and online learning do, and `online_learning` and `frozen_types` (genome keys,
-set in every GNP controller's genome for that variant: where its learned nodes learn online,
-and which learned node types stay greedy and frozen, so what each one's exploration costs
-shows). No file holds a wall-clock time.
+exploration and online learning do, and `online_learning`, `frozen_types` and
+`stop_at_goal` (genome keys, set in every GNP controller's genome for that variant: where its
+learned nodes learn online, which learned node types stay greedy and frozen, so what each
+one's exploration costs shows, and which stand still past their goal). No file holds a
+wall-clock time.
 """
 
 import copy
@@ -43,9 +44,12 @@ FIGURES = (('fitness', 'fitness', '{:.0f}'), ('wall_contacts', 'wall-contact ste
            ('mean_distance', 'mean distance to the ball (m)', '{:.3f}'))
 MAX_EPISODES = 10000
 MAX_VARIANTS = 200
-# A variant's test-mode settings (online_learning, frozen_types: the GNP genomes'); the rest
-# is its world.
-GENOME_KEYS = ('online_learning', 'frozen_types')
+# A variant's test-mode settings (online_learning, frozen_types, stop_at_goal: the GNP
+# genomes'); the rest is its world.
+GENOME_KEYS = ('online_learning', 'frozen_types', 'stop_at_goal')
+# The genome keys that name learned node types, and the test each of those types passes.
+TYPE_LIST_KEYS = {'frozen_types': ('learned node types', genomes.is_learned_type),
+                  'stop_at_goal': ('learned node types with a goal', genomes.has_goal)}
 MODE_KEYS = ('learn', 'epsilon') + GENOME_KEYS
 
 
@@ -115,10 +119,11 @@ def _mode_problem(mapping):
     if mapping.get('online_learning', genomes.LEARN_EVERYWHERE) not in \
             genomes.ONLINE_LEARNING_MODES:
         return 'online_learning must be one of ' + ', '.join(genomes.ONLINE_LEARNING_MODES)
-    frozen = mapping.get('frozen_types', [])
-    if not isinstance(frozen, list) or len(set(map(str, frozen))) != len(frozen) or \
-            not all(isinstance(kind, str) and genomes.is_learned_type(kind) for kind in frozen):
-        return 'frozen_types must be a list of distinct learned node types'
+    for key, (what, fits) in TYPE_LIST_KEYS.items():
+        kinds = mapping.get(key, [])
+        if not isinstance(kinds, list) or len(set(map(str, kinds))) != len(kinds) or \
+                not all(isinstance(kind, str) and fits(kind) for kind in kinds):
+            return f'{key} must be a list of distinct {what}'
     return None
 
 
@@ -135,10 +140,11 @@ def _with_genome_keys(genome, keys):
     document = genome
     if 'online_learning' in keys:
         document = _learning_where(document, keys['online_learning'])
-    if 'frozen_types' in keys:
-        document = {key: value for key, value in document.items() if key != 'frozen_types'}
-        if keys['frozen_types']:
-            document['frozen_types'] = list(keys['frozen_types'])
+    for list_key in TYPE_LIST_KEYS:
+        if list_key in keys:
+            document = {key: value for key, value in document.items() if key != list_key}
+            if keys[list_key]:
+                document[list_key] = list(keys[list_key])
     return document
 
 
@@ -247,8 +253,9 @@ def markdown(document):
              f"{episodes['count']} episodes of {episodes['steps']} steps per cell (seed "
              f"{episodes['seed']}), the same in every variant; GNP controllers in test mode "
              f'(learning online: {mode.learn}, epsilon {mode.epsilon}) unless a variant sets '
-             'learn, epsilon, online_learning or frozen_types. Wall-contact steps are summed '
-             'over the episodes, the other figures are means per episode.', '',
+             'learn, epsilon, online_learning, frozen_types or stop_at_goal. Wall-contact '
+             'steps are summed over the episodes, the other figures are means per episode.',
+             '',
              '## Controllers', '']
     lines += [f'- `{name}`: {description}' for name, description in
               document['controllers'].items()]

@@ -107,6 +107,7 @@ class GenomeSettings:
     idle_after_wait: str = _default('genome', 'idle_after_wait')  # keep or repeat, after it
     online_learning: str = _default('genome', 'online_learning')  # everywhere or where_seen
     behaviour_models: dict = _default('genome', 'behaviour_models')  # type -> installed model
+    stop_at_goal: tuple = _default('genome', 'stop_at_goal')  # types standing still past it
 
     def __post_init__(self):
         """Keep the time range as a pair."""
@@ -247,6 +248,7 @@ class RunSettings:
                 'idle_after_wait': self.genome.idle_after_wait,
                 'online_learning': self.genome.online_learning,
                 'behaviour_models': dict(self.genome.behaviour_models),
+                'stop_at_goal': tuple(self.genome.stop_at_goal),
                 'speed_levels': self.fitness.speed_levels,
                 'speed_thresholds': self.fitness.ball_distances,
                 'judgement_sets': dict(DEFAULT_JUDGEMENT_SETS, **self.genome.judgement_sets)}

@@ -29,6 +29,12 @@ def test_an_arm_config_is_its_parent_and_its_one_difference():
                                                           {'restarts': {'runs': 4}})
     assert shipped('evolve_learned_validated_test.yaml') == merge(
         shipped('evolve_learned_wait_repeat.yaml'), {'validation': {'mode': 'test'}})
+    assert shipped('evolve_learned_narrow.yaml') == merge(
+        shipped('evolve_learned_wait_repeat.yaml'), {
+            'genome': {'behaviour_models': {'hold_ball': 'hold_ball_narrow'}},
+            'restarts': {'runs': 8}})
+    assert shipped('evolve_learned_stop_at_goal.yaml') == merge(
+        shipped('evolve_learned_narrow.yaml'), {'genome': {'stop_at_goal': ['approach_field']}})
     # Arm (n) keeps arm (l)'s ranking and waits but has a node set of its own.
     wait = shipped('evolve_learned_wait.yaml')
     assert core['selection'] == wait['selection'] and core['validation'] == wait['validation']

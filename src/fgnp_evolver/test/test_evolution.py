@@ -23,6 +23,10 @@ SMALL = {'generations': 4, 'population': 10, 'episodes': 2, 'steps': 60, 'seed':
          'test': {'elites': 3, 'episodes': 2, 'learn': True, 'epsilon': 0.1}, 'workers': 1}
 
 
+# A node set with the learned approach (which has a goal) and the pursuit node (which has none).
+APPROACHING = {'ball_distance': 2, 'approach_field': 2, 'fuzzy_rl': 1}
+
+
 def small_config(**changes):
     return RunSettings.from_config(merge(merge(load_config(), SMALL), changes))
 
@@ -348,6 +352,18 @@ def test_every_genome_of_a_run_carries_its_behaviour_models():
     assert not any('behaviour_models' in g for g in plain)  # none named: not written
 
 
+def test_every_genome_of_a_run_carries_its_types_that_stop_at_their_goal():
+    from fgnp_evolver.optimizer import optimizer_class
+    config = small_config(genome={'stop_at_goal': ['approach_field'],
+                                  'instances': APPROACHING})
+    population, _ = optimizer_class(config).initial_population(config)
+    assert all(g['stop_at_goal'] == ['approach_field'] for g in population)
+    children = evolve(config.changed({'generations': 1}), ConnectionCountEvaluator()).population
+    assert all(g['stop_at_goal'] == ['approach_field'] for g in children)
+    plain, _ = optimizer_class(small_config()).initial_population(small_config())
+    assert not any('stop_at_goal' in g for g in plain)  # none named: not written
+
+
 @pytest.mark.parametrize('key, value', [('contacts_first', True), ('spread_penalty', 1.0),
                                         ('resample_top', 3)])
 def test_cmaes_refuses_the_selection_orders(key, value):
@@ -389,6 +405,18 @@ def test_cmaes_refuses_the_selection_orders(key, value):
      'genome.behaviour_models.hold_ball: no hold_ball node in genome.instances'),
     ({'optimizer': 'cmaes', 'genome': {'behaviour_models': {'hold_ball': 'hold_ball_narrow'}}},
      "genome.behaviour_models: CMA-ES's network node has no learned nodes"),
+    ({'genome': {'instances': APPROACHING, 'stop_at_goal': ['fuzzy_rl']}},
+     "genome.stop_at_goal.0: 'fuzzy_rl' is not a learned node type with a goal"),
+    ({'genome': {'instances': APPROACHING, 'stop_at_goal': ['approach_field', 'ball_angle']}},
+     "genome.stop_at_goal.1: 'ball_angle' is not a learned node type with a goal"),
+    ({'genome': {'instances': APPROACHING,
+                 'stop_at_goal': ['approach_field', 'approach_field']}},
+     'genome.stop_at_goal'),
+    ({'genome': {'instances': {'ball_distance': 2, 'hold_ball': 1},
+                 'stop_at_goal': ['approach_field']}},
+     'genome.stop_at_goal.0: no approach_field node in genome.instances'),
+    ({'optimizer': 'cmaes', 'genome': {'stop_at_goal': ['approach_field']}},
+     "genome.stop_at_goal: CMA-ES's network node has no learned nodes"),
     ({'optimizer': 'cmaes', 'genome': {'idle': 'stop'}}, "genome.idle: CMA-ES's network"),
     ({'selection': {'resample_episodes': 10}}, 'resample_top and resample_episodes'),
     ({'cmaes': {'sigma': float('nan')}}, 'cmaes.sigma: every number of a config is finite'),

@@ -50,6 +50,7 @@ class NodeContext(NamedTuple):
     models: dict = None  # learned node type -> its FuzzyQModel (fuzzy_rl: the pursuit model)
     learn_everywhere: bool = True  # false: learned nodes learn online only where they see
     frozen_types: frozenset = frozenset()  # learned types that stay greedy and frozen
+    stop_at_goal: frozenset = frozenset()  # learned types that stand still past their goal
 
 
 class JudgementNode:

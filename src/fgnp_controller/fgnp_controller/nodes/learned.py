@@ -5,13 +5,17 @@ Greedy and frozen during evolution; epsilon-greedy and learning online from the 
 own reward when the individual learns (test mode), in the states its training episodes cover
 (not past its goal, `Behaviour.done`) and, with the genome's `online_learning: where_seen`,
 only where its reward depends on nothing its inputs do not see (`Behaviour.sees`); a type the
-genome lists in `frozen_types` stays greedy and frozen in test mode (a diagnosis). Every
+genome lists in `frozen_types` stays greedy and frozen in test mode (a diagnosis), and one it
+lists in `stop_at_goal` commands a stop where its goal is reached. Every
 instance of a type in an individual shares the individual's one model of that type
 (`NodeContext.models`).
 """
 
-from . import ProcessingNode
+from . import CommandChange, ProcessingNode
 from .. import behaviours
+
+# What a node of a type in the genome's `stop_at_goal` commands past its goal: stand still.
+STOP_COMMAND = CommandChange(speed=0.0, steering=0.0)
 
 
 class LearnedBehaviour(ProcessingNode):
@@ -28,6 +32,12 @@ class LearnedBehaviour(ProcessingNode):
         self.rng = None
         self.pending = None
         self.learning = context.learn and self.type_name not in context.frozen_types
+        self.stops_at_goal = self.type_name in context.stop_at_goal
+
+    @classmethod
+    def has_goal(cls):
+        """Tell whether the behaviour has a goal state (`Behaviour.done`) to stop at."""
+        return cls.behaviour.done is not behaviours.never_done
 
     def reset(self, rng):
         """Keep the episode's generator for exploration."""
@@ -37,6 +47,11 @@ class LearnedBehaviour(ProcessingNode):
     def act(self, observation):
         """Act by the model: greedily, or epsilon-greedily when learning."""
         behaviour, context = self.behaviour, self.context
+        # Past its goal no training episode fired the rules that would act (approach_field
+        # within 12 cm of the ball drives straight on at S1 into it, and by a wall into the
+        # wall); where the genome says so, the node stands still there instead.
+        if self.stops_at_goal and behaviour.done(observation):
+            return STOP_COMMAND
         x = behaviour.features(observation)
         # Past its goal the node acts greedily and learns nothing: no training episode
         # starts there, so what follows says nothing about its behaviour. Nor, learning only

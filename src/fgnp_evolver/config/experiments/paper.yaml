@@ -81,6 +81,9 @@ arms:
   gnp_learned_narrow:        # (w) (t) with hold_ball exploring among its 2 best actions in
     kind: evolve             # test mode, evolved again at most 8 times
     config: evolve_learned_narrow.yaml
+  gnp_learned_stop_at_goal:  # (x) (w) with approach_field standing still once it has
+    kind: evolve             # arrived within 12 cm of the ball
+    config: evolve_learned_stop_at_goal.yaml
   fuzzy_rl_only:             # (c) the pre-trained pursuit system alone, with the speed rule
     kind: fuzzy_rl_only
   hand_written:              # (d) the shadowing rules (fgnp_evolver.baselines.RuleController)
