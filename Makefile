@@ -12,9 +12,8 @@ COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handle
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
 	evolve-learned-restarts-repeat evolve-learned-wait-repeat evolve-orbit-restarts \
 	evolve-learned-validated-test evolve-learned-narrow evolve-learned-stop-at-goal models \
-	sensitivity exploration \
-	exploration-by-node stop-at-goal long-test experiment test docs fuzz soak bench lint lock \
-	clean
+	sensitivity exploration exploration-by-node stop-at-goal long-test experiment test docs \
+	fuzz soak bench lint lock clean
 
 all: build
 

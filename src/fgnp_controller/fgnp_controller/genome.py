@@ -27,8 +27,9 @@ online_learning     optional: where a learned node learns online in test mode: i
 frozen_types        optional: learned node types that act greedily and learn nothing online
                     in test mode while the others explore and learn (a diagnosis)
 stop_at_goal        optional: learned node types that command a stop (0 m/s, no turn)
-                    where their behaviour's goal is reached (`Behaviour.done`), instead of
-                    acting there by rules no training episode fired
+                    where their behaviour's episode ends (`Behaviour.done`: a goal reached,
+                    or the ball lost), instead of acting there by rules no training
+                    episode fired
 fuzzy_rl            {"model": "<installed model name>"} or {"model": {<embedded model>}}
 behaviour_models    optional: learned node type -> installed model name or embedded model;
                     a type not named uses its shipped model `<type>_default`
@@ -221,9 +222,9 @@ def validate(document):
         if not is_learned_type(kind):
             raise GenomeError(f'$.frozen_types[{k}]', f"'{kind}' is not a learned node type")
     for k, kind in enumerate(document.get('stop_at_goal', ())):
-        if not has_goal(kind):
-            raise GenomeError(f'$.stop_at_goal[{k}]', f"'{kind}' is not a learned node type "
-                              'with a goal (the pursuit node has none)')
+        problem = goal_problem(kind)
+        if problem:
+            raise GenomeError(f'$.stop_at_goal[{k}]', problem)
     resolve_models(document)
     return document
 
@@ -388,10 +389,14 @@ def is_learned_type(kind):
     return getattr(_node_class_or_none(kind), 'learns', False)
 
 
-def has_goal(kind):
-    """Tell whether `kind` names a learned node type whose behaviour has a goal state."""
+def goal_problem(kind):
+    """Say why node type `kind` cannot stand still past its goal (`stop_at_goal`), or None."""
+    if not is_learned_type(kind):
+        return f"'{kind}' is not a learned node type"
     has = getattr(_node_class_or_none(kind), 'has_goal', None)
-    return is_learned_type(kind) and has is not None and has()
+    if has is None or not has():
+        return f"'{kind}' has no goal (its Behaviour.done never holds)"
+    return None
 
 
 def _node_class_or_none(kind):

@@ -395,31 +395,41 @@ def test_a_type_that_stops_at_its_goal_stands_still_there_and_acts_as_before_els
     assert genome.validate(stopping)['stop_at_goal'] == ['approach_field']
 
     def played(doc, poses, learn=False):
-        world = World()
-        states = run_episode(world, Program(doc, learn=learn, epsilon=0.05), 3, 4, 60,
-                             poses=poses)
-        return world, states
+        program = Program(doc, learn=learn, epsilon=0.05)
+        return program, run_episode(World(), program, 3, 4, 60, poses=poses)
 
     # Beside the ball (10 cm, facing it) the approach has arrived: with the key it stands
-    # still and never touches the ball; without it, it drives on at S1 into the ball.
+    # still, learns nothing and never touches the ball; without it, it drives on at S1 into
+    # the ball.
     beside = ((0.0, 0.0, 0.0), (0.10, 0.0))
-    world, states = played(stopping, beside)
+    program, states = played(stopping, beside, learn=True)
     assert {(s.command_linear, s.command_angular) for s in states[1:]} == {(0.0, 0.0)}
     assert (states[-1].ball_x, states[-1].ball_y) == (0.10, 0.0)
+    assert np.array_equal(program.models['approach_field'].q,
+                          genome.installed_model('approach_field_default').q)
     _, driven = played(document, beside)
     assert driven[1].command_linear == pytest.approx(behaviours.S1)
     assert abs(driven[-1].ball_x - 0.10) > 0.01  # pushed
-    # From 60 cm it approaches as before, exploring and learning too, until it arrives.
+    # From 60 cm it approaches as before, exploring and learning too, until it arrives; then
+    # it stands still on every step that starts within 12 cm of the ball (coasting out of
+    # it, it approaches again).
+
+    def arrived(state):
+        return math.hypot(state.ball_x - state.robot_x,
+                          state.ball_y - state.robot_y) < behaviours.ARRIVED
+
     far = ((-0.5, 0.1, 0.0), (0.1, 0.1))
     for learn in (False, True):
         _, plain = played(document, far, learn)
         _, stopped = played(stopping, far, learn)
-        arrival = next(k for k, s in enumerate(plain)
-                       if math.hypot(s.ball_x - s.robot_x, s.ball_y - s.robot_y)
-                       < behaviours.ARRIVED)
+        arrival = next(k for k, s in enumerate(plain) if arrived(s))
         assert [s.command_linear for s in plain[:arrival + 1]] == \
             [s.command_linear for s in stopped[:arrival + 1]]
-        assert stopped[-1].command_linear == 0.0 and plain[-1].command_linear > 0.0
+        commands_there = {(after.command_linear, after.command_angular)
+                          for before, after in zip(stopped, stopped[1:]) if arrived(before)}
+        assert commands_there == {(0.0, 0.0)}
+        assert any(after.command_linear > 0.0
+                   for before, after in zip(plain, plain[1:]) if arrived(before))
 
 
 @pytest.mark.parametrize('key, kinds, words', [
@@ -427,9 +437,10 @@ def test_a_type_that_stops_at_its_goal_stands_still_there_and_acts_as_before_els
     ('frozen_types', ['hold_ball', 'warp_drive'], "frozen_types[1]: 'warp_drive' is not a"),
     ('frozen_types', ['hold_ball', 'hold_ball'], 'frozen_types'),
     ('frozen_types', 'hold_ball', 'frozen_types'),
-    ('stop_at_goal', ['fuzzy_rl'],
-     "stop_at_goal[0]: 'fuzzy_rl' is not a learned node type with a goal"),
-    ('stop_at_goal', ['hold_ball', 'ball_angle'], "stop_at_goal[1]: 'ball_angle' is not a"),
+    ('stop_at_goal', ['fuzzy_rl'], "stop_at_goal[0]: 'fuzzy_rl' has no goal"),
+    ('stop_at_goal', ['hold_ball', 'ball_angle'],
+     "stop_at_goal[1]: 'ball_angle' is not a learned node type"),
+    ('stop_at_goal', ['warp_drive'], "stop_at_goal[0]: 'warp_drive' is not a learned node"),
     ('stop_at_goal', ['hold_ball', 'hold_ball'], 'stop_at_goal'),
     ('stop_at_goal', 'hold_ball', 'stop_at_goal'),
 ])

@@ -183,9 +183,9 @@ def test_keep_learned_goes_on_learning_as_one_program_does_in_process(rig):
     refused = rig.call(rig.load_client, LoadGenome.Request(
         genome_json=text, seed=5, learn=True, epsilon=0.2, keep_learned=True))
     assert not refused.success and 'keep_learned' in refused.message
-    # Bound to their episodes: the start-up episode, maybe still running, takes no seed. A
-    # genome bound to episode 7 leaves episode 0 alone, so episode 0 must be over first: if
-    # the controller had not yet answered its one state (under load), it never would.
+    # Bound to their episodes: the start-up episode takes no seed. A genome bound to episode 7
+    # leaves episode 0 alone, so episode 0 must be over first: if the controller had not yet
+    # answered its one state (under load), it never would.
     rig.wait(lambda: any(s.episode == 0 and s.done for s in rig.states),
              'the end of the start-up episode')
     assert rig.call(rig.load_client, LoadGenome.Request(

@@ -3,8 +3,8 @@
 # Why: approach_field's episodes end where it arrives within 12 cm of the ball, so no training
 # episode fires its rules there, and there it mostly drives straight on at S1 (the first
 # action, greedy in the 68 of its 120 rules there that never learnt): from its own 800 starts
-# played on past arrival it touches the ball in 799 of them. The GNP keeps it running there, and by a wall it pushes the ball into the wall and
-# follows it: in (t) seed 4's first finalist, played frozen on 40 held-out episodes, 958
+# played on past arrival it touches the ball in 799 of them. The GNP keeps it running there,
+# and by a wall it pushes the ball into the wall and follows it: in (t) seed 4's first finalist, played frozen on 40 held-out episodes, 958
 # wall-contact steps have approach_field acting, 910 of them within 12 cm of the ball. (w)'s
 # stored finalists of seed 4's evolution 5, re-picked on their 200 pick episodes with it: five
 # score 3,266 to 4,225 with no contact, against 1,533 (21 contact steps) to 3,484 as (w)

@@ -492,8 +492,9 @@ def behaviour_model_problem(kind, name):
 def stop_at_goal_problem(kind, instances):
     """Say why node type `kind` cannot stand still past its goal in a run, or None."""
     from fgnp_controller import genome as genomes
-    if not genomes.has_goal(kind):
-        return f"'{kind}' is not a learned node type with a goal (the pursuit node has none)"
+    problem = genomes.goal_problem(kind)
+    if problem:
+        return problem
     if instances is not None and not instances.get(kind):
         return f'no {kind} node in genome.instances'
     return None

@@ -49,7 +49,8 @@ MAX_VARIANTS = 200
 GENOME_KEYS = ('online_learning', 'frozen_types', 'stop_at_goal')
 # The genome keys that name learned node types, and the test each of those types passes.
 TYPE_LIST_KEYS = {'frozen_types': ('learned node types', genomes.is_learned_type),
-                  'stop_at_goal': ('learned node types with a goal', genomes.has_goal)}
+                  'stop_at_goal': ('learned node types with a goal',
+                                   lambda kind: genomes.goal_problem(kind) is None)}
 MODE_KEYS = ('learn', 'epsilon') + GENOME_KEYS
 
 

@@ -110,8 +110,9 @@ class GenomeSettings:
     stop_at_goal: tuple = _default('genome', 'stop_at_goal')  # types standing still past it
 
     def __post_init__(self):
-        """Keep the time range as a pair."""
+        """Keep the time range as a pair and the stopping types as a tuple."""
         object.__setattr__(self, 'time_range', tuple(self.time_range))
+        object.__setattr__(self, 'stop_at_goal', tuple(self.stop_at_goal))
 
 
 @dataclass(frozen=True)

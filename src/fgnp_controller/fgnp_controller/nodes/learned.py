@@ -14,7 +14,8 @@ instance of a type in an individual shares the individual's one model of that ty
 from . import CommandChange, ProcessingNode
 from .. import behaviours
 
-# What a node of a type in the genome's `stop_at_goal` commands past its goal: stand still.
+# What a node of a type in the genome's `stop_at_goal` commands past its episode's end: stand
+# still (the speed level and steering the next node keeps are 0 too).
 STOP_COMMAND = CommandChange(speed=0.0, steering=0.0)
 
 
@@ -47,9 +48,10 @@ class LearnedBehaviour(ProcessingNode):
     def act(self, observation):
         """Act by the model: greedily, or epsilon-greedily when learning."""
         behaviour, context = self.behaviour, self.context
-        # Past its goal no training episode fired the rules that would act (approach_field
-        # within 12 cm of the ball drives straight on at S1 into it, and by a wall into the
-        # wall); where the genome says so, the node stands still there instead.
+        # Past its episode's end no training episode fired the rules that would act there
+        # (what approach_field does there: docs/results.md, arm (x)); where the genome says
+        # so, the node stands still instead. Speed and steering both 0: a node after it that
+        # sets only the steering (fuzzy_rl) turns on the spot until one sets a speed.
         if self.stops_at_goal and behaviour.done(observation):
             return STOP_COMMAND
         x = behaviour.features(observation)
