@@ -56,6 +56,9 @@ arms:
   gnp_learned_wait_repeat:
     kind: evolve
     config: evolve_learned_wait_repeat.yaml
+  gnp_learned_stop_at_goal:
+    kind: evolve
+    config: evolve_learned_stop_at_goal.yaml
   fuzzy_rl_only:
     kind: fuzzy_rl_only
   hand_written:
