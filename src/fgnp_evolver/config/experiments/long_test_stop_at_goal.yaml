@@ -13,6 +13,7 @@ episodes:
 controllers:
   x_0: {kind: genome, path: results/paper/gnp_learned_stop_at_goal/seed_0/best.json}
   x_1: {kind: genome, path: results/paper/gnp_learned_stop_at_goal/seed_1/best.json}
+  x_2: {kind: genome, path: results/paper/gnp_learned_stop_at_goal/seed_2/best.json}
   x_3: {kind: genome, path: results/paper/gnp_learned_stop_at_goal/seed_3/best.json}
   x_4: {kind: genome, path: results/paper/gnp_learned_stop_at_goal/seed_4/best.json}
 variants:
