@@ -149,6 +149,9 @@ class FuzzyQModel:
         self.skipped_updates = 0  # updates refused because they left the finite range
         self._strides = tuple(math.prod(self.shape[k + 1:]) for k in range(len(self.shape)))
         self._corners = tuple(itertools.product((0, 1), repeat=len(self.shape)))
+        # Each corner's rule offset from the lower corner: sum of bit * stride.
+        self._corner_offsets = tuple(sum(b * s for b, s in zip(corner, self._strides))
+                                     for corner in self._corners)
         # Per output: its value in every action, and whether the strongest rule decides.
         self._columns = tuple((tuple(a[k] for a in self.actions), o.combine == 'strongest')
                               for k, o in enumerate(self.outputs))
@@ -164,15 +167,16 @@ class FuzzyQModel:
         return tuple(i.name for i in self.inputs), tuple(o.name for o in self.outputs)
 
     def _refresh(self, rules):
+        # Each rule's greedy action: the first of its largest q-values among its candidates,
+        # as numpy's argmax picks it (max keeps the first of equals), without numpy's
+        # per-call cost on a row this short (learning online refreshes at every step).
         q, candidates = self.q, self.candidates
         for rule in rules:
-            if candidates is None:
-                best = int(np.argmax(q[rule]))
-            else:
-                allowed = candidates[rule]
-                best = allowed[int(np.argmax(q[rule, list(allowed)]))]
+            row = q[rule].tolist()
+            allowed = range(len(row)) if candidates is None else candidates[rule]
+            best = max(allowed, key=row.__getitem__)
             self._greedy_action[rule] = best
-            self._best_value[rule] = float(q[rule, best])
+            self._best_value[rule] = row[best]
 
     def keep_best(self, count):
         """
@@ -211,15 +215,14 @@ class FuzzyQModel:
         if len(parts) == 1:
             i, low, high = parts[0]
             return (i, i + 1), (low, high)
-        rules, degrees = [], []
-        for corner in self._corners:
-            rule, degree = 0, 1.0
-            for (i, low, high), bit, stride in zip(parts, corner, self._strides):
-                rule += (i + bit) * stride
-                degree *= high if bit else low
-            rules.append(rule)
-            degrees.append(degree)
-        return tuple(rules), tuple(degrees)
+        # The corners in itertools.product order (the first input's bit most significant),
+        # each degree the product of its inputs' weights taken in input order (1.0 * w0 * w1
+        # ...), so every rule and degree is the one a corner-by-corner loop gives.
+        base, degrees = 0, (1.0,)
+        for (i, low, high), stride in zip(parts, self._strides):
+            base += i * stride
+            degrees = tuple(w for d in degrees for w in (d * low, d * high))
+        return tuple(base + offset for offset in self._corner_offsets), degrees
 
     def _combine(self, degrees, chosen):
         outputs = []

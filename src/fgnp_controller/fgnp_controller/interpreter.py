@@ -48,6 +48,15 @@ _UNIFORM_BATCH = 256
 _STANDSTILL = (0.0, 0.0)  # m/s, rad/s
 
 
+def _uniform_stream(rng):
+    # U[0, 1) draws in batches of 256, a batch drawn when the last one is used up, so the
+    # draws interleave with the generator's other uses (exploration) at the same points.
+    # Its __next__ is the judgements' uniform(): a C call, where a judgement-only cycle
+    # draws one at every hop.
+    while True:
+        yield from rng.random(_UNIFORM_BATCH).tolist()
+
+
 class Program:
     """An executable individual built from a validated genome."""
 
@@ -116,8 +125,7 @@ class Program:
     def reset(self, seed):
         """Start an episode; every draw of the episode comes from `seed` (int or SeedSequence)."""
         self.rng = np.random.default_rng(seed)
-        self._uniforms = []
-        self._next_uniform = 0
+        self._uniform = _uniform_stream(self.rng).__next__
         for impl in self.processing:
             impl.reset(self.rng)
         self.visits = [0] * len(self.kinds)
@@ -135,15 +143,6 @@ class Program:
         self.steps = 0
         self._learner = None
 
-    def _uniform(self):
-        # Drawn in batches: one generator call per 256 draws, the same sequence either way.
-        i = self._next_uniform
-        if i == len(self._uniforms):
-            self._uniforms = self.rng.random(_UNIFORM_BATCH).tolist()
-            i = 0
-        self._next_uniform = i + 1
-        return self._uniforms[i]
-
     def step(self, observation):
         """Run one control step on an Observation; return the (linear m/s, angular rad/s)."""
         self.steps += 1
@@ -153,11 +152,12 @@ class Program:
         node = self.current
         if self.remaining == 0:
             kinds, impls, branches, visits = self.kinds, self.impls, self.branches, self.visits
+            uniform, sample, guard_limit = self._uniform, self.sample, self.guard_limit
             hops = 0
             while kinds[node] == JUDGEMENT_KIND:
                 visits[node] += 1
                 hops += 1
-                if hops > self.guard_limit:
+                if hops > guard_limit:
                     # A judgement-only cycle: keep the previous command this step, or stop.
                     self.guard_events += 1
                     self.current = node
@@ -170,8 +170,7 @@ class Program:
                     if self.stop_when_idle:
                         return self._idle_command()
                     return self.command
-                node = branches[node][impls[node].choose(observation, self._uniform,
-                                                         self.sample)]
+                node = branches[node][impls[node].choose(observation, uniform, sample)]
             visits[node] += 1
             self.current = node
             self.remaining = self.times[node]

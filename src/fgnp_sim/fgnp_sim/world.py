@@ -25,6 +25,32 @@ GRAVITY = 9.81  # m/s^2, only for the ball's rolling resistance
 # Walls are thick, so that nothing tunnels through them at any speed the robot reaches.
 WALL_THICKNESS = 0.05  # m
 COLLISION_SLOP = 1e-4  # m of overlap the solver leaves uncorrected
+_CHIPMUNK_CALLS = ('cpSpaceStep', 'cpBodySetVelocity', 'cpBodyGetAngle', 'cpBodyGetPosition',
+                   'cpBodyGetVelocity', 'cpBodyGetAngularVelocity')
+
+
+def chipmunk_calls():
+    """
+    Return pymunk's chipmunk library (`pymunk._chipmunk.lib`), or None where it differs.
+
+    Why: on this small scene pymunk's Python wrappers (Space.step's bookkeeping, property
+    setters through a `__setattr__` mixin, a Vec2d per read) cost more than chipmunk's own
+    stepping. A World steps and reads its bodies by the same chipmunk calls those wrappers
+    make, with the same numbers (test_world checks the two ways agree bit for bit); with a
+    pymunk build that lacks them it uses the public API.
+    """
+    try:
+        from pymunk._chipmunk import lib
+    except ImportError:
+        return None
+    if not all(hasattr(lib, name) for name in _CHIPMUNK_CALLS) or not all(
+            hasattr(kind, handle) for kind, handle in ((pymunk.Space(), '_space'),
+                                                       (pymunk.Body(), '_body'))):
+        return None
+    return lib
+
+
+CHIPMUNK = chipmunk_calls()
 
 
 class State(NamedTuple):
@@ -122,8 +148,9 @@ def _overlap_problem(space, robot_shape, ball_shape):
 class World:
     """The simulated field. `reset` starts an episode, `step` advances one control period."""
 
-    def __init__(self, config=None):
-        """Create a world; call `reset` before `step`."""
+    def __init__(self, config=None, chipmunk=CHIPMUNK):
+        """Create a world; call `reset` before `step`. `chipmunk=None`: pymunk's API only."""
+        self.chipmunk = chipmunk
         self.config = config if config is not None else WorldConfig()
         c = self.config
         self.half_length = 0.5 * c.field_length
@@ -173,6 +200,11 @@ class World:
         self.robot_body = bodies.robot_body
         self.ball_body = bodies.ball_body
         self.drive = bodies.drive
+        # The chipmunk handles of the space, the robot, its wheels and the ball
+        # (_substeps_direct, _state): pymunk keeps them alive with the objects above.
+        self._handles = None if self.chipmunk is None else (
+            bodies.space._space, bodies.robot_body._body,
+            *(wheel._body for wheel in bodies.drive), bodies.ball_body._body)
         self.rng = rng
         self.episode = int(episode)
         self.max_steps = int(max_steps)
@@ -342,31 +374,66 @@ class World:
         if self._next_kick == self.step_count:
             self._kick()
         self.wall_contact = False
-        body = self.robot_body
-        left_wheel, right_wheel = self.drive
-        space_step = self.space.step
-        dt = self.substep_dt
-        for _ in range(c.substeps):
-            heading = body.angle
-            cos, sin = math.cos(heading), math.sin(heading)
-            # Each wheel rolls along the heading at its own speed and grips sideways.
-            left_wheel.velocity = (left * cos, left * sin)
-            right_wheel.velocity = (right * cos, right * sin)
-            space_step(dt)
+        if self.chipmunk is None:
+            self._substeps(left, right)
+        else:
+            self._substeps_direct(left, right)
         self.step_count += 1
         self.time = self.step_count * c.control_period
         self.command = (linear, angular)
         self.last_state = self._state()
         return self.last_state, problem
 
+    def _substeps(self, left, right):
+        # Each wheel rolls along the heading at its own speed and grips sideways.
+        body = self.robot_body
+        left_wheel, right_wheel = self.drive
+        space_step = self.space.step
+        dt = self.substep_dt
+        for _ in range(self.config.substeps):
+            heading = body.angle
+            cos, sin = math.cos(heading), math.sin(heading)
+            left_wheel.velocity = (left * cos, left * sin)
+            right_wheel.velocity = (right * cos, right * sin)
+            space_step(dt)
+
+    def _substeps_direct(self, left, right):
+        # As _substeps, by the chipmunk calls pymunk's wrappers make (chipmunk_calls). The
+        # space is locked as Space.step locks it, so a callback that adds or removes defers.
+        lib = self.chipmunk
+        get_angle, set_velocity, space_step = (lib.cpBodyGetAngle, lib.cpBodySetVelocity,
+                                               lib.cpSpaceStep)
+        cos, sin = math.cos, math.sin
+        handle, body, left_wheel, right_wheel, _ = self._handles
+        dt = self.substep_dt
+        space = self.space
+        space._locked = True
+        try:
+            for _ in range(self.config.substeps):
+                heading = get_angle(body)
+                c, s = cos(heading), sin(heading)
+                set_velocity(left_wheel, (left * c, left * s))
+                set_velocity(right_wheel, (right * c, right * s))
+                space_step(handle, dt)
+        finally:
+            space._locked = False
+
     def _state(self):
-        robot = self.robot_body
-        ball = self.ball_body
-        rx, ry = robot.position
-        rvx, rvy = robot.velocity
-        bx, by = ball.position
-        bvx, bvy = ball.velocity
-        return State(self.episode, self.step_count, self.time, rx, ry,
-                     wrap_angle(robot.angle), rvx, rvy,
-                     robot.angular_velocity, bx, by, bvx, bvy, self.command[0],
-                     self.command[1], self.wall_contact, self.done)
+        lib = self.chipmunk
+        if lib is None:
+            robot = self.robot_body
+            ball = self.ball_body
+            rx, ry = robot.position
+            rvx, rvy = robot.velocity
+            bx, by = ball.position
+            bvx, bvy = ball.velocity
+            angle, omega = robot.angle, robot.angular_velocity
+        else:
+            _, robot, _, _, ball = self._handles
+            position, velocity = lib.cpBodyGetPosition, lib.cpBodyGetVelocity
+            rp, rv, bp, bv = position(robot), velocity(robot), position(ball), velocity(ball)
+            rx, ry, rvx, rvy, bx, by, bvx, bvy = rp.x, rp.y, rv.x, rv.y, bp.x, bp.y, bv.x, bv.y
+            angle, omega = lib.cpBodyGetAngle(robot), lib.cpBodyGetAngularVelocity(robot)
+        return State(self.episode, self.step_count, self.time, rx, ry, wrap_angle(angle),
+                     rvx, rvy, omega, bx, by, bvx, bvy, self.command[0], self.command[1],
+                     self.wall_contact, self.done)

@@ -3,7 +3,8 @@
 import math
 
 from fgnp_sim.parameters import WORLD_SETTINGS, WorldConfig
-from fgnp_sim.world import Pose, ResetError, sanitise_command, wheel_speeds, World
+from fgnp_sim.world import (
+    CHIPMUNK, Pose, ResetError, sanitise_command, wheel_speeds, World)
 import numpy as np
 import pytest
 
@@ -134,8 +135,8 @@ def test_every_world_setting_at_the_edge_of_float_range_plays_an_episode():
     assert played > 100
 
 
-def run_episode(seed, config=None, steps=1000):
-    world = World(config)
+def run_episode(seed, config=None, steps=1000, **world_options):
+    world = World(config, **world_options)
     states = [world.reset(seed=seed, max_steps=steps)]
     rng = np.random.default_rng(seed + 100)
     commands = rng.uniform([-2.0, -10.0], [2.0, 10.0], size=(steps, 2))
@@ -152,6 +153,19 @@ def test_same_seed_and_commands_give_identical_states(ball_mode):
     assert first == second
     assert first[-1].done and not first[-2].done
     assert run_episode(8, config) != first
+
+
+@pytest.mark.parametrize('ball_mode', ['passive', 'kicked'])
+def test_direct_chipmunk_calls_give_the_states_of_pymunks_api(ball_mode):
+    # The World's fast path (chipmunk_calls) must not change a number: every state of
+    # episodes with wall contacts, kicks and bounces equals the public API's, bit for bit.
+    assert CHIPMUNK is not None  # the pinned pymunk has them; else this test is moot
+    config = WorldConfig(ball_mode=ball_mode)
+    for seed in (3, 7, 11):
+        direct = run_episode(seed, config, steps=600)
+        public = run_episode(seed, config, steps=600, chipmunk=None)
+        assert direct == public
+        assert any(state.wall_contact for state in direct)
 
 
 def test_random_starts_keep_clearances():

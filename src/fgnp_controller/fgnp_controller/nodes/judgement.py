@@ -1,5 +1,7 @@
 """Built-in judgement node types: fuzzy judgements of the ball and the walls, the nearest wall."""
 
+from bisect import bisect_right
+
 from fgnp_sim.observation import WALL_NAMES
 
 from . import JudgementNode
@@ -25,6 +27,7 @@ class FuzzyJudgement(JudgementNode):
         self.sets = tuple(context.judgement_sets[self.type_name])
         self._judged = None  # the Observation last judged, and what it gave:
         self._total = self._largest = self._fixed = self._cumulative = None
+        self._last = len(self.sets) - 1
 
     @classmethod
     def branch_count(cls, judgement_sets):
@@ -43,11 +46,9 @@ class FuzzyJudgement(JudgementNode):
             return self._fixed
         if not sample:
             return self._largest
-        threshold = uniform() * self._total
-        for index, cumulative in enumerate(self._cumulative):
-            if threshold < cumulative:
-                return index
-        return len(self._cumulative) - 1  # rounding at the top end
+        # The first branch whose cumulative degree exceeds the draw; the last one for a draw
+        # that rounding puts at the top end.
+        return min(bisect_right(self._cumulative, uniform() * self._total), self._last)
 
     def _judge(self, observation):
         # Once per observation: a judgement-only cycle visits a node many times in one step.

@@ -41,15 +41,21 @@ def sample_genomes(count, seed=0, instances=None):
 
 def engine_limit(steps):
     """Return control steps/s of raw pymunk stepping of the scene (no other Python work)."""
-    from fgnp_sim.world import World
+    from fgnp_sim.world import CHIPMUNK, World
     world = World()
     world.reset(seed=1)
     for wheel in world.drive:  # both wheels rolling forward at 0.5 m/s
         wheel.velocity = (0.5, 0.0)
-    space_step, dt, substeps = world.space.step, world.substep_dt, world.config.substeps
+    dt, substeps = world.substep_dt, world.config.substeps
     started = time.perf_counter()
-    for _ in range(steps * substeps):
-        space_step(dt)
+    if CHIPMUNK is None:
+        space_step = world.space.step
+        for _ in range(steps * substeps):
+            space_step(dt)
+    else:  # chipmunk's step, as the World calls it (fgnp_sim.world.chipmunk_calls)
+        space_step, handle = CHIPMUNK.cpSpaceStep, world.space._space
+        for _ in range(steps * substeps):
+            space_step(handle, dt)
     return steps / (time.perf_counter() - started)
 
 
