@@ -6,7 +6,7 @@ ENV := source scripts/env.sh
 COLCON_BUILD := colcon build $$FGNP_COLCON_ARGS --symlink-install --event-handlers console_direct- \
 	--cmake-args -DPython3_EXECUTABLE=$(CURDIR)/.venv/bin/python -DBUILD_TESTING=ON
 
-.PHONY: all setup build evolve evolve-paper evolve-learned evolve-learned-steady \
+.PHONY: all setup build evolve evolve-orbit evolve-paper evolve-learned evolve-learned-steady \
 	evolve-learned-field evolve-learned-judged evolve-learned-resampled evolve-learned-stop \
 	evolve-learned-wait evolve-learned-standoff evolve-learned-core evolve-learned-low-mutation \
 	evolve-learned-one-step evolve-learned-repeat evolve-learned-restarts \
@@ -24,12 +24,18 @@ build: setup
 	@$(ENV) && $(COLCON_BUILD) 2>&1 | grep -v "doesn't contain any 'local_setup" ; \
 		exit $${PIPESTATUS[0]}
 
-# The main job: an evolution with the paper's settings on the orbit variant's node set (the
-# paper's six node types plus a pre-built orbit node and a ball-distance judgement: the
-# system that does the job; config/evolve.yaml of fgnp_evolver).
-# Extra options: make evolve ARGS="--generations 10 --out runs/mine"
+# The main job: arm (x), GNP of pre-trained Fuzzy-RL behaviours (approach_field, hold_ball,
+# escape_wall and the paper's fuzzy_rl, judged by ball and wall distance; no hand-written
+# behaviour node), an evolution with the paper's settings, evolved again (at most 8 times)
+# until its final pick meets the bar (config/evolve_learned_stop_at_goal.yaml of fgnp_evolver,
+# the evolver's default). Extra options: make evolve ARGS="--generations 10 --restarts 1"
 evolve: build
 	@$(ENV) && ros2 run fgnp_evolver evolve $(ARGS)
+
+# The orbit variant, the main job before arm (x): the paper's six node types plus a pre-built
+# orbit node and a ball-distance judgement (config/evolve.yaml).
+evolve-orbit: build
+	@$(ENV) && ros2 run fgnp_evolver evolve --config src/fgnp_evolver/config/evolve.yaml $(ARGS)
 
 # The other node sets, one config each (make evolve-X runs config/evolve_X.yaml):
 #   evolve-paper              the paper's exact node set

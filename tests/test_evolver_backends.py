@@ -217,7 +217,8 @@ def test_evolve_with_the_ros_backend_and_spawned_workers(tmp_path, processes):
     node.create_subscription(String, '/evolver/best_genome', best.append, latched)
     try:
         run = processes.start('ros2', 'run', 'fgnp_evolver', 'evolve', '--generations', '3',
-                              '--population', '8', '--steps', '60', '--backend', 'ros',
+                              '--restarts', '1', '--population', '8', '--steps', '60',
+                              '--backend', 'ros',
                               '--spawn-workers', '2', '--out', str(tmp_path / 'run'),
                               cwd=str(tmp_path))
         wait_for(lambda: run.poll() is not None, 'the run to finish',

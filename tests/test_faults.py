@@ -230,8 +230,9 @@ def test_a_run_that_cannot_write_its_files_stops_in_one_line_and_resumes(tmp_pat
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_a_signal_stops_the_evolver_and_its_spawned_workers(tmp_path, sig):
     run = subprocess.Popen(['ros2', 'run', 'fgnp_evolver', 'evolve', '--generations', '50',
-                            '--population', '6', '--steps', '100', '--backend', 'ros',
-                            '--spawn-workers', '1', '--out', str(tmp_path / 'run')],
+                            '--restarts', '1', '--population', '6', '--steps', '100',
+                            '--backend', 'ros', '--spawn-workers', '1',
+                            '--out', str(tmp_path / 'run')],
                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                            text=True)
     err = interrupt_when(run, (tmp_path / 'run' / 'checkpoint.json').is_file,
@@ -278,8 +279,9 @@ def test_a_signal_to_the_process_group_stops_the_local_backend_in_one_line(tmp_p
     # evolver, its fork server and its workers. One line from the evolver, nothing from the
     # workers, nobody left (a Pool once waited for ever for a killed worker's task).
     run = subprocess.Popen(['ros2', 'run', 'fgnp_evolver', 'evolve', '--no-ros', '--workers',
-                            '2', '--generations', '50', '--population', '40', '--steps', '300',
-                            '--out', str(tmp_path / 'run')], cwd=tmp_path,
+                            '2', '--restarts', '1', '--generations', '50', '--population',
+                            '40', '--steps', '300', '--out', str(tmp_path / 'run')],
+                           cwd=tmp_path,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                            start_new_session=True)
     family = []

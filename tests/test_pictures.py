@@ -15,7 +15,8 @@ def run(*args, cwd, timeout=300):
 def evolved(tmp_path_factory):
     where = tmp_path_factory.mktemp('evolved')
     result = run('ros2', 'run', 'fgnp_evolver', 'evolve', '--no-ros', '--generations', '2',
-                 '--population', '8', '--steps', '150', '--out', str(where / 'run'),
+                 '--restarts', '1', '--population', '8', '--steps', '150',
+                 '--out', str(where / 'run'),
                  '--record-best', str(where / 'best_bag'), cwd=where)
     assert result.returncode == 0, result.stderr
     return where

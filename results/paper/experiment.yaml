@@ -12,7 +12,7 @@ held_out:
   steps: 1000
   learn: true
   epsilon: 0.05
-showcase: gnp_orbit
+showcase: gnp_learned_stop_at_goal
 arms:
   gnp_fuzzy_rl:
     kind: evolve

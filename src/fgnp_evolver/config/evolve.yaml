@@ -1,4 +1,6 @@
-# The main job (`make evolve`, `ros2 run fgnp_evolver evolve`): Algorithm 2 with the paper's
+# The base config: every shipped config and every --config file starts from these values
+# (`make evolve-orbit` runs them as they are; they were the main job before arm (x),
+# config/evolve_learned_stop_at_goal.yaml, `make evolve`). Algorithm 2 with the paper's
 # settings on the orbit variant's node set, the paper's six node types plus `orbit` (the
 # shadowing behaviour of arm (d) as a pre-built processing node, fgnp_controller.shadowing:
 # approach at S4 and S3, brake to S1 within 0.4 m, circle the ball at 8.5 cm, turn back where

@@ -1,5 +1,5 @@
 # The orbit variant evolved again until its pick meets the bar (issue 21): config/evolve.yaml
-# (the main job, the orbit variant) with restarts.runs: 4, as arm (r) is arm (n) with it. A
+# (the orbit variant) with restarts.runs: 4, as arm (r) is arm (n) with it. A
 # run is up to 4 evolutions, each from a new population and episodes of its own restart seed,
 # and stops at the first whose final pick (its finalists on its 200 pick episodes, in test
 # mode) meets the bar there: at least 4,000 by Algorithm 1, no wall contact, at most 0.25 m

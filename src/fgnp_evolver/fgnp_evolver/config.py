@@ -195,6 +195,18 @@ def default_config_path():
     return os.path.join(os.path.dirname(os.path.dirname(__file__)), 'config', 'evolve.yaml')
 
 
+# The main job's config (`make evolve`, `ros2 run fgnp_evolver evolve` without --config): arm
+# (x), GNP of pre-trained Fuzzy-RL behaviours, the learned arm at the bar on 5 of 5 seeds
+# (docs/results.md). Every other shipped config, and a file given with --config, is partial
+# over config/evolve.yaml (the paper's settings, the orbit variant's node set).
+MAIN_CONFIG = 'evolve_learned_stop_at_goal.yaml'
+
+
+def main_config_path():
+    """Return the path of the main job's shipped config (MAIN_CONFIG)."""
+    return shipped_config_path(MAIN_CONFIG)
+
+
 def shipped_config_path(name):
     """Return the path of a shipped evolve config by file name (beside config/evolve.yaml)."""
     if os.path.basename(name) != name:

@@ -85,3 +85,26 @@ def test_a_cycle_of_extends_is_refused(tmp_path, monkeypatch):
         (tmp_path / 'b.yaml').write_text(broken)
         with pytest.raises(ConfigError, match=r'a\.yaml: extends: .*b\.yaml'):
             load_config(str(tmp_path / 'a.yaml'))
+
+
+def test_the_evolve_command_runs_the_main_job_unless_told_otherwise(tmp_path):
+    from fgnp_evolver.commands.evolve import parser, resolve
+    from fgnp_evolver.settings import RunSettings
+
+    runs = iter(range(10))
+
+    def settings(*args):
+        out = str(tmp_path / f'run_{next(runs)}')
+        return resolve(parser().parse_args([*args, '--out', out]))[0]
+
+    default = settings()
+    assert default == RunSettings.from_config(shipped('evolve_learned_stop_at_goal.yaml'))
+    # GNP of pre-trained Fuzzy-RL behaviours: learned node types, no hand-written behaviour.
+    types = set(default.genome.instances)
+    assert {'approach_field', 'hold_ball', 'escape_wall', 'fuzzy_rl'} <= types
+    assert not types & {'orbit', 'avoid_north', 'speed'}
+    assert default.restarts.runs == 8
+    once = settings('--restarts', '1')
+    assert once.restarts.runs == 1 and once.genome == default.genome
+    assert settings('--config', config_module.default_config_path()) == \
+        RunSettings.from_config(shipped('evolve.yaml'))

@@ -498,6 +498,8 @@ def evolve_command(*args, cwd):
     (['--cluster-address', 'not-an-address'], 'not a Dask scheduler address'),
     (['--config', 'no_processing.yaml'], 'at least one processing node'),
     (['--config', 'unknown_type.yaml'], "unknown node type 'teleport'"),
+    (['--restarts', '0'], 'restarts.runs'),
+    (['--resume', 'nowhere', '--restarts', '2'], 'keeps the restarts'),
 ])
 def test_the_command_refuses_bad_input_with_one_line(tmp_path, args, words):
     (tmp_path / 'no_processing.yaml').write_text(
@@ -521,8 +523,9 @@ def test_an_out_directory_that_cannot_be_made_is_one_line(tmp_path, where):
 
 
 def test_the_command_runs_and_refuses_to_overwrite(tmp_path):
+    # The main job's config, evolved once (its restarts would evolve a run this small 8 times).
     args = ['--generations', '2', '--population', '6', '--steps', '30', '--workers', '2',
-            '--out', str(tmp_path / 'run')]
+            '--restarts', '1', '--out', str(tmp_path / 'run')]
     result = evolve_command(*args, cwd=tmp_path)
     assert result.returncode == 0, result.stderr
     assert 'best.json' in result.stdout and 'ros2 run fgnp_controller run' in result.stdout

@@ -150,7 +150,7 @@ class OrbitBall(ProcessingNode):
     `shadowing.Shadowing`, the behaviour of arm (d) as a pre-built system the GNP can call,
     as it calls the Fuzzy-RL node: it sets the speed (S4, S3, then S1 within 0.4 m of the
     ball; 0 while it stops or turns on the spot) and the steering. A node type of the orbit
-    variant (config/evolve.yaml, the main job), not one of the paper's. Every instance in an
+    variant (config/evolve.yaml), not one of the paper's. Every instance in an
     individual shares one orbit (its direction).
     """
 

@@ -1,5 +1,5 @@
-# Where the held-out test's rare wall contacts come from: the runs of the main job (the orbit
-# variant), arms (k), (l) and (n), on the experiment's own 100 held-out episodes (seed, count
+# Where the held-out test's rare wall contacts come from: the runs of the orbit variant (the
+# main job then), arms (k), (l) and (n), on the experiment's own 100 held-out episodes (seed, count
 # and steps of paper.yaml's held_out), in its test mode (learning online, epsilon 0.05: the
 # held-out figures, reproduced), without exploration (epsilon 0), and frozen and greedy.
 # `make exploration` (ros2 run fgnp_evolver sensitivity --config .../exploration.yaml)

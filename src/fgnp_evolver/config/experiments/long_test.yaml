@@ -1,4 +1,4 @@
-# How reliable "meets the bar" is: the rules, the main job's five runs and every learned run
+# How reliable "meets the bar" is: the rules, the orbit variant's five runs and every learned run
 # that met the bar on its pick or held-out episodes (arm (r)'s seeds 0 and 2
 # are arm (n)'s), on 1,000 further episodes of a seed of their own (never a run's, the
 # held-out test's or the sensitivity command's), in the test mode, without exploration, and

@@ -13,7 +13,7 @@ held_out:
 # results/paper/best.json (and its pictures and bag): the best run of this arm on the
 # held-out episodes, among those with no wall contact if any. The orbit variant, the main
 # job's system; the claims are measured on arm (a) all the same.
-showcase: gnp_orbit
+showcase: gnp_learned_stop_at_goal  # the main job's arm
 arms:
   gnp_fuzzy_rl:              # (a) the paper's system
     kind: evolve
@@ -22,7 +22,7 @@ arms:
     kind: evolve
     genome: genome_no_fuzzy_rl.yaml
   gnp_orbit:                 # variant, not the paper's: (a)'s nodes plus orbit and ball_distance
-    kind: evolve             # (the main job, config/evolve.yaml)
+    kind: evolve             # (config/evolve.yaml; the main job before arm (x))
     config: evolve.yaml
   gnp_orbit_restarts:        # (u) the orbit variant evolved again, at most 4 times, until the
     kind: evolve             # final pick meets the bar on the pick episodes

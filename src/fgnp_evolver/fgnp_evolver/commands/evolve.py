@@ -1,10 +1,12 @@
 """
 `ros2 run fgnp_evolver evolve`: evolve GNP controllers (Algorithm 2), then test the elites.
 
-Reads `config/evolve.yaml` (the paper's settings) or `--config FILE`; single values can be
-overridden on the command line. Writes a run directory (see fgnp_evolver.run_directory), prints a
-progress bar (plain lines when not on a terminal), publishes `/evolver/stats` and
-`/evolver/best_genome`, and at the end tests the top elites on held-out episodes.
+Reads the main job's config (`config.MAIN_CONFIG`: arm (x), GNP of pre-trained Fuzzy-RL
+behaviours, with the paper's settings) or `--config FILE` (a partial config over
+config/evolve.yaml); single values can be overridden on the command line. Writes a run
+directory (see fgnp_evolver.run_directory), prints a progress bar (plain lines when not on a
+terminal), publishes `/evolver/stats` and `/evolver/best_genome`, and at the end tests the top
+elites on held-out episodes.
 
 A config with `restarts.runs` above 1 (fgnp_evolver.restarts) evolves up to that many times,
 each evolution a run directory of its own, `<out>/evolution_<k>`; `<out>` holds the whole
@@ -22,7 +24,8 @@ from fgnp_controller.genome import GenomeError, without_provenance
 from fgnp_controller.jsonio import write_json_atomic, write_text_atomic
 import yaml
 
-from ..config import ConfigError, load_config, merge, read_yaml_mapping
+from ..config import ConfigError, load_config, MAIN_CONFIG, main_config_path, merge, \
+    read_yaml_mapping
 from ..evaluation import BackendError
 from ..evolution import evolve, held_out_test
 from ..restarts import (chosen_row, evolution_directory, evolve_until_bar,
@@ -40,12 +43,16 @@ def parser():
     """Return the argument parser of `evolve`."""
     p = argparse.ArgumentParser(prog='ros2 run fgnp_evolver evolve',
                                 description='Evolve GNP controllers with Fuzzy-RL nodes.')
-    p.add_argument('--config', help='YAML config (default: the shipped config/evolve.yaml)')
+    p.add_argument('--config', help=f'YAML config, partial over the shipped config/evolve.yaml '
+                   f'(default: the main job, config/{MAIN_CONFIG})')
     p.add_argument('--generations', type=int, help='number of generations')
     p.add_argument('--population', type=int, help='individuals per generation')
     p.add_argument('--episodes', type=int, help='episodes per individual per generation')
     p.add_argument('--steps', type=int, help='control steps per episode')
     p.add_argument('--seed', type=int, help='run seed')
+    p.add_argument('--restarts', type=int, metavar='N',
+                   help='evolve at most N times until the final pick meets the bar '
+                        '(1: once; default: restarts.runs of the config)')
     p.add_argument('--out', help='run directory (default: runs/<timestamp>)')
     p.add_argument('--resume', metavar='DIR', help='continue the run in DIR')
     p.add_argument('--backend', choices=('local', 'ros', 'cluster'), help='evaluation backend')
@@ -69,6 +76,10 @@ def resolve(args):
         overrides['ros'] = {'workers': args.spawn_workers}
     if args.cluster_address is not None:
         overrides['cluster'] = {'address': args.cluster_address}
+    if args.restarts is not None:
+        if args.resume:
+            raise ConfigError('--restarts: a resumed run keeps the restarts it started with')
+        overrides['restarts'] = {'runs': args.restarts}
     if args.resume:
         # A resumed run keeps its config; it may only run longer, or elsewhere.
         allowed = {k: v for k, v in overrides.items() if k in RESUME_MAY_CHANGE}
@@ -77,7 +88,8 @@ def resolve(args):
             return restarts.changed(allowed, 'the resumed config'), None, args.resume
         settings, state = load_checkpoint(args.resume)
         return settings.changed(allowed, 'the resumed config'), state, args.resume
-    settings = RunSettings.from_config(merge(load_config(args.config), overrides), 'the config')
+    config = load_config(args.config or main_config_path())
+    settings = RunSettings.from_config(merge(config, overrides), 'the config')
     out = args.out or os.path.join(
         'runs', datetime.datetime.now().strftime('%Y%m%d-%H%M%S'))
     prepare(out, args.force)
