@@ -16,7 +16,7 @@ import pytest
 EVOLVING = ('gnp_fuzzy_rl', 'gnp_no_fuzzy_rl', 'gnp_orbit', 'cmaes_network', 'gnp_learned',
             'gnp_learned_field', 'gnp_learned_judged', 'gnp_learned_resampled',
             'gnp_learned_stop', 'gnp_learned_wait', 'gnp_learned_standoff', 'gnp_learned_core',
-            'gnp_learned_restarts')
+            'gnp_learned_restarts', 'gnp_learned_stop_at_goal')
 
 
 def tiny_config():
@@ -228,6 +228,23 @@ def test_the_restarts_arm_evolves_again_until_its_pick_meets_the_bar(results):
         core = where / 'work' / 'gnp_learned_core' / f'seed_{seed}'
         for name in ('best.json', 'pick.csv', 'elites/elite_1.json'):
             assert (work / 'evolution_0' / name).read_text() == (core / name).read_text()
+
+
+def test_the_main_jobs_arm_composes_only_its_learned_nodes_and_stops_at_the_goal(results):
+    where, _ = results
+    for seed in (0, 1):
+        out = where / 'results' / 'gnp_learned_stop_at_goal' / f'seed_{seed}'
+        best = genomes.load(out / 'best.json')
+        assert {node['type'] for node in best['nodes']} <= {
+            'start', 'ball_distance', 'wall_distance', 'approach_field', 'hold_ball',
+            'escape_wall', 'fuzzy_rl'}
+        assert best['stop_at_goal'] == ['approach_field']
+        assert best['behaviour_models'] == {'hold_ball': 'hold_ball_narrow'}
+        assert (best['idle'], best['idle_wait'], best['idle_after_wait']) == (
+            'stop', 30, 'repeat')
+        # 60-step episodes cannot reach 4,000: all 8 of its evolutions run.
+        rows = list(csv.DictReader((out / 'restarts.csv').open()))
+        assert [int(row['evolution']) for row in rows] == list(range(8))
 
 
 def test_a_run_of_an_older_protocol_is_run_again(results, tmp_path):

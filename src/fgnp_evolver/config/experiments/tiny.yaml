@@ -57,3 +57,6 @@ arms:
   gnp_learned_restarts:
     kind: evolve
     config: evolve_learned_restarts.yaml
+  gnp_learned_stop_at_goal:  # the main job's arm (x)
+    kind: evolve
+    config: evolve_learned_stop_at_goal.yaml
