@@ -67,7 +67,7 @@ evolve-orbit: build
 #   evolve-learned-restarts-repeat  arm (s): (r) with genome.idle: repeat
 #   evolve-learned-wait-repeat  arm (t): (r) with genome.idle_after_wait: repeat (a pause of
 #                             30 steps, then the last processing node acts again)
-#   evolve-orbit-restarts     arm (u): the main job's orbit variant evolved again, at most 4
+#   evolve-orbit-restarts     arm (u): the orbit variant evolved again, at most 4
 #                             times, until the final pick meets the bar on its pick episodes
 #   evolve-learned-validated-test  arm (v): (t) with validation.mode: test (the finalists
 #                             ordered by how they do in the test mode)
@@ -103,8 +103,8 @@ sensitivity: build
 	@$(ENV) && ros2 run fgnp_evolver sensitivity \
 		--config src/fgnp_evolver/config/experiments/sensitivity.yaml $(ARGS)
 
-# Where the held-out test's rare wall contacts come from: the main job's and arms (k), (l) and
-# (n)'s runs on the held-out episodes with and without exploration, into results/exploration.
+# Where the held-out test's rare wall contacts come from: the orbit variant's and arms (k), (l)
+# and (n)'s runs on the held-out episodes with and without exploration, into results/exploration.
 exploration: build
 	@$(ENV) && ros2 run fgnp_evolver sensitivity \
 		--config src/fgnp_evolver/config/experiments/exploration.yaml $(ARGS)

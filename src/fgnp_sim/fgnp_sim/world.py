@@ -399,7 +399,9 @@ class World:
 
     def _substeps_direct(self, left, right):
         # As _substeps, by the chipmunk calls pymunk's wrappers make (chipmunk_calls). The
-        # space is locked as Space.step locks it, so a callback that adds or removes defers.
+        # space is locked as Space.step locks it, but Space.step's work after the step (adds,
+        # removals and post-step callbacks a collision callback deferred) is not done: the
+        # World's one callback, _on_wall_contact, only sets a flag.
         lib = self.chipmunk
         get_angle, set_velocity, space_step = (lib.cpBodyGetAngle, lib.cpBodySetVelocity,
                                                lib.cpSpaceStep)

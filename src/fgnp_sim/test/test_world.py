@@ -159,7 +159,7 @@ def test_same_seed_and_commands_give_identical_states(ball_mode):
 def test_direct_chipmunk_calls_give_the_states_of_pymunks_api(ball_mode):
     # The World's fast path (chipmunk_calls) must not change a number: every state of
     # episodes with wall contacts, kicks and bounces equals the public API's, bit for bit.
-    assert CHIPMUNK is not None  # the pinned pymunk has them; else this test is moot
+    assert CHIPMUNK is not None  # the pinned pymunk has them; without, the World is slower
     config = WorldConfig(ball_mode=ball_mode)
     for seed in (3, 7, 11):
         direct = run_episode(seed, config, steps=600)

@@ -11,8 +11,8 @@ held_out:
   learn: true                # the controller's test mode: epsilon-greedy, online learning
   epsilon: 0.05
 # results/paper/best.json (and its pictures and bag): the best run of this arm on the
-# held-out episodes, among those with no wall contact if any. The orbit variant, the main
-# job's system; the claims are measured on arm (a) all the same.
+# held-out episodes, among those with no wall contact if any: arm (x), the main job's
+# system; the claims are measured on arm (a) all the same.
 showcase: gnp_learned_stop_at_goal  # the main job's arm
 arms:
   gnp_fuzzy_rl:              # (a) the paper's system

@@ -44,7 +44,8 @@ def parser():
     p = argparse.ArgumentParser(prog='ros2 run fgnp_evolver evolve',
                                 description='Evolve GNP controllers with Fuzzy-RL nodes.')
     p.add_argument('--config', help=f'YAML config, partial over the shipped config/evolve.yaml '
-                   f'(default: the main job, config/{MAIN_CONFIG})')
+                   f'(the orbit variant); "extends: {MAIN_CONFIG}" in it varies the main job '
+                   f'(default: the main job itself, config/{MAIN_CONFIG})')
     p.add_argument('--generations', type=int, help='number of generations')
     p.add_argument('--population', type=int, help='individuals per generation')
     p.add_argument('--episodes', type=int, help='episodes per individual per generation')
